@@ -10,6 +10,7 @@
 #include "absl/strings/str_cat.h"
 #include "common/field/trilinear_sampler.h"
 #include "common/integrate/large_vector.h"
+#include "common/integrate/operation_progress.h"
 
 namespace clearflow::integrate {
 
@@ -110,15 +111,20 @@ struct SeedJob {
 inline constexpr int kLanes = 8;
 // Seeds a thread claims at a time from the shared counter (dynamic scheduling).
 inline constexpr int64_t kSeedChunk = 16;
+// Lock-step rounds (each one step of up to kLanes curves) between cancellation polls besides
+// the poll at every chunk claim, for few very long curves: ~1 ms of work.
+inline constexpr int64_t kRoundsPerPoll = 1024;
 
 // Traces the seeds claimed from *next on the calling thread, kLanes curves at a time, and
 // hands every finished curve to commit(seed index, vertices, termination fwd, bwd) (in no
 // particular order). Each curve depends only on its seed, so the result is the same for any
-// thread count and lane interleaving.
+// thread count and lane interleaving. Polls progress->Cancelled() at every chunk claim and
+// every kRoundsPerPoll rounds and returns at once when it is set (the curves in flight are
+// dropped); reports finished curves to progress->AddWork() at every claim.
 template <class Field, class JobFn, class CommitFn>
 void TraceSeedsOnThread(const Field& field, const CurveParams& p, std::span<const Vec3> seeds,
-                        Termination limit_reason, std::atomic<int64_t>* next, JobFn&& job_of,
-                        CommitFn&& commit) {
+                        Termination limit_reason, std::atomic<int64_t>* next,
+                        OperationProgress* progress, JobFn&& job_of, CommitFn&& commit_curve) {
   using Tracer = CurveTracer<Field>;
   const Tracer tracer(field, p.integrator);
   const int64_t n = int64_t(seeds.size());
@@ -142,9 +148,22 @@ void TraceSeedsOnThread(const Field& field, const CurveParams& p, std::span<cons
       lane->v.push_back(x);
     }
   };
+  int64_t finished = 0;  // curves committed since the last AddWork
+  auto commit = [&](int64_t i, std::span<const CurveVertex> v, Termination f, Termination b) {
+    commit_curve(i, v, f, b);
+    ++finished;
+  };
+  bool stop = false;  // cancelled: claim nothing more, drop the lanes
   int64_t claimed = 0, claimed_end = 0;
   auto claim = [&](int64_t* i) {
+    if (stop) return false;
     if (claimed == claimed_end) {
+      progress->AddWork(finished);
+      finished = 0;
+      if (progress->Cancelled()) {
+        stop = true;
+        return false;
+      }
       claimed = next->fetch_add(kSeedChunk, std::memory_order_relaxed);
       if (claimed >= n) {
         claimed = claimed_end = n;
@@ -210,7 +229,8 @@ void TraceSeedsOnThread(const Field& field, const CurveParams& p, std::span<cons
     refill(l);
   }
   const bool rk4 = p.integrator.method == Method::kRK4;
-  for (;;) {
+  for (int64_t round = 1;; ++round) {
+    if (stop || (round % kRoundsPerPoll == 0 && progress->Cancelled())) return;
     typename Tracer::State* ready[kLanes];
     Lane* ready_lane[kLanes];
     int nr = 0;
@@ -225,7 +245,10 @@ void TraceSeedsOnThread(const Field& field, const CurveParams& p, std::span<cons
         if (!end_half(l, why)) refill(l);
       }
     }
-    if (nr == 0) return;
+    if (nr == 0) {
+      progress->AddWork(finished);
+      return;
+    }
     typename Tracer::StepOut out[kLanes];
     SampleOutcome o[kLanes];
     if (rk4 && nr == kLanes) {
@@ -246,7 +269,7 @@ void TraceSeedsOnThread(const Field& field, const CurveParams& p, std::span<cons
 template <class Source, class CommitFn>
 void TraceAll(const Source& source, std::span<const Vec3> seeds,
               std::span<const double> seed_times, bool pathlines, const CurveParams& p,
-              int threads, CommitFn&& commit) {
+              int threads, OperationProgress* progress, CommitFn&& commit) {
   std::atomic<int64_t> next{0};
   const int64_t n = int64_t(seeds.size());
 #pragma omp parallel num_threads(threads) if (n >= 8)
@@ -254,7 +277,7 @@ void TraceAll(const Source& source, std::span<const Vec3> seeds,
     if (pathlines) {
       const SourceField<Source> field{source};
       TraceSeedsOnThread(
-          field, p, seeds, Termination::kEndOfData, &next,
+          field, p, seeds, Termination::kEndOfData, &next, progress,
           [&](int64_t i) {
             SeedJob j;
             j.t0 = seed_times.empty() ? p.seed_time : seed_times[size_t(i)];
@@ -267,7 +290,7 @@ void TraceAll(const Source& source, std::span<const Vec3> seeds,
     } else {
       const FrozenField<Source> field{source, p.seed_time};
       TraceSeedsOnThread(
-          field, p, seeds, Termination::kMaxTime, &next,
+          field, p, seeds, Termination::kMaxTime, &next, progress,
           [](int64_t) {
             SeedJob j;
             j.t0 = 0.0;
@@ -282,15 +305,17 @@ void TraceAll(const Source& source, std::span<const Vec3> seeds,
 template <class CommitFn>
 void TraceDispatch(const VelocitySource& source, std::span<const Vec3> seeds,
                    std::span<const double> seed_times, bool pathlines, const CurveParams& p,
-                   int threads, CommitFn&& commit) {
+                   int threads, OperationProgress* progress, CommitFn&& commit) {
   if (const auto* s = dynamic_cast<const SteadyVelocitySource*>(&source)) {
-    TraceAll(*s, seeds, seed_times, pathlines, p, threads, commit);
+    TraceAll(*s, seeds, seed_times, pathlines, p, threads, progress, commit);
   } else if (const auto* u = dynamic_cast<const UnsteadyVelocitySource*>(&source)) {
-    TraceAll(*u, seeds, seed_times, pathlines, p, threads, commit);
+    TraceAll(*u, seeds, seed_times, pathlines, p, threads, progress, commit);
   } else {
-    TraceAll(source, seeds, seed_times, pathlines, p, threads, commit);
+    TraceAll(source, seeds, seed_times, pathlines, p, threads, progress, commit);
   }
 }
+
+const char* StageName(bool pathlines) { return pathlines ? "path lines" : "streamlines"; }
 
 absl::Status CheckInputs(std::span<const Vec3> seeds, std::span<const double> seed_times,
                          const CurveParams& params) {
@@ -309,14 +334,18 @@ int ThreadCount(int requested) { return requested > 0 ? requested : omp_get_max_
 absl::StatusOr<CurveSet> TraceImpl(const VelocitySource& source, std::span<const Vec3> seeds,
                                    std::span<const double> seed_times, bool pathlines,
                                    const CurveParams& params,
-                                   std::span<const AttributeSpec> attributes) {
+                                   std::span<const AttributeSpec> attributes,
+                                   const OperationControl* control) {
   if (absl::Status s = CheckInputs(seeds, seed_times, params); !s.ok()) return s;
+  OperationProgress progress(control, StageName(pathlines), int64_t(seeds.size()));
+  if (progress.Cancelled()) return CancelledDuring(progress.stage());
   CurveSet set;
   absl::StatusOr<AttributeSamplers> attrs = MakeAttributeSamplers(source, attributes, &set);
   if (!attrs.ok()) return attrs.status();
   set.curves.resize(seeds.size());
   const size_t stride = size_t(attrs->stride);
   TraceDispatch(source, seeds, seed_times, pathlines, params, ThreadCount(params.num_threads),
+                &progress,
                 [&](int64_t i, std::span<const CurveVertex> v, Termination f, Termination b) {
                   Curve& c = set.curves[size_t(i)];
                   c.vertices.assign(v.begin(), v.end());
@@ -327,6 +356,8 @@ absl::StatusOr<CurveSet> TraceImpl(const VelocitySource& source, std::span<const
                   for (size_t k = 0; k < v.size(); ++k)
                     SampleAttributesAt(*attrs, v[k].position, c.attributes.data() + k * stride);
                 });
+  if (progress.WasCancelled()) return CancelledDuring(progress.stage());
+  progress.Report(1.0);
   return set;
 }
 
@@ -376,8 +407,11 @@ absl::StatusOr<mesh::PolyData> TraceToPolyDataImpl(const VelocitySource& source,
                                                    std::span<const Vec3> seeds,
                                                    std::span<const double> seed_times,
                                                    bool pathlines, const CurveParams& params,
-                                                   std::span<const AttributeSpec> attributes) {
+                                                   std::span<const AttributeSpec> attributes,
+                                                   const OperationControl* control) {
   if (absl::Status s = CheckInputs(seeds, seed_times, params); !s.ok()) return s;
+  OperationProgress progress(control, StageName(pathlines), int64_t(seeds.size()));
+  if (progress.Cancelled()) return CancelledDuring(progress.stage());
   CurveSet names;  // attribute names and components only
   absl::StatusOr<AttributeSamplers> attrs = MakeAttributeSamplers(source, attributes, &names);
   if (!attrs.ok()) return attrs.status();
@@ -393,7 +427,7 @@ absl::StatusOr<mesh::PolyData> TraceToPolyDataImpl(const VelocitySource& source,
   std::vector<Slot> slots(nc);
   std::unique_ptr<internal::FloatArena[]> arenas(new internal::FloatArena[size_t(threads)]);
   TraceDispatch(
-      source, seeds, seed_times, pathlines, params, threads,
+      source, seeds, seed_times, pathlines, params, threads, &progress,
       [&](int64_t i, std::span<const CurveVertex> v, Termination f, Termination b) {
         Slot& s = slots[size_t(i)];
         s.fwd = f;
@@ -412,6 +446,7 @@ absl::StatusOr<mesh::PolyData> TraceToPolyDataImpl(const VelocitySource& source,
           r += rec;
         }
       });
+  if (progress.WasCancelled()) return CancelledDuring(progress.stage());  // arenas freed here
   std::vector<int64_t> offsets(nc + 1, 0);
   for (size_t i = 0; i < nc; ++i) offsets[i + 1] = offsets[i] + slots[i].count;
   mesh::PolyData pd =
@@ -443,6 +478,7 @@ absl::StatusOr<mesh::PolyData> TraceToPolyDataImpl(const VelocitySource& source,
     }
   }
   AddCellArrays(nc, [&](size_t i) { return std::pair(slots[i].fwd, slots[i].bwd); }, &pd);
+  progress.Report(1.0);
   return pd;
 }
 
@@ -450,29 +486,31 @@ absl::StatusOr<mesh::PolyData> TraceToPolyDataImpl(const VelocitySource& source,
 
 absl::StatusOr<CurveSet> TraceStreamlines(const VelocitySource& source,
                                           std::span<const Vec3> seeds, const CurveParams& params,
-                                          std::span<const AttributeSpec> attributes) {
-  return TraceImpl(source, seeds, {}, false, params, attributes);
+                                          std::span<const AttributeSpec> attributes,
+                                          const OperationControl* control) {
+  return TraceImpl(source, seeds, {}, false, params, attributes, control);
 }
 
 absl::StatusOr<CurveSet> TracePathlines(const VelocitySource& source,
                                         std::span<const Vec3> seeds,
                                         std::span<const double> seed_times,
                                         const CurveParams& params,
-                                        std::span<const AttributeSpec> attributes) {
-  return TraceImpl(source, seeds, seed_times, true, params, attributes);
+                                        std::span<const AttributeSpec> attributes,
+                                        const OperationControl* control) {
+  return TraceImpl(source, seeds, seed_times, true, params, attributes, control);
 }
 
 absl::StatusOr<mesh::PolyData> TraceStreamlinesToPolyData(
     const VelocitySource& source, std::span<const Vec3> seeds, const CurveParams& params,
-    std::span<const AttributeSpec> attributes) {
-  return TraceToPolyDataImpl(source, seeds, {}, false, params, attributes);
+    std::span<const AttributeSpec> attributes, const OperationControl* control) {
+  return TraceToPolyDataImpl(source, seeds, {}, false, params, attributes, control);
 }
 
 absl::StatusOr<mesh::PolyData> TracePathlinesToPolyData(
     const VelocitySource& source, std::span<const Vec3> seeds,
     std::span<const double> seed_times, const CurveParams& params,
-    std::span<const AttributeSpec> attributes) {
-  return TraceToPolyDataImpl(source, seeds, seed_times, true, params, attributes);
+    std::span<const AttributeSpec> attributes, const OperationControl* control) {
+  return TraceToPolyDataImpl(source, seeds, seed_times, true, params, attributes, control);
 }
 
 mesh::PolyData ToPolyData(const CurveSet& set, int num_threads) {

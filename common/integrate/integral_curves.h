@@ -16,6 +16,7 @@
 #include "common/integrate/integrator_params.h"
 #include "common/integrate/velocity_source.h"
 #include "common/mesh/poly_data.h"
+#include "common/status/operation_control.h"
 
 namespace clearflow::integrate {
 
@@ -61,10 +62,13 @@ struct CurveSet {
 
 // Bad seeds (outside the domain, in an invalid region, NaN) give an empty curve with the
 // reason; bad parameters, attribute arrays of the wrong size, or too many seeds/vertices
-// give an error naming the limit.
+// give an error naming the limit. `control` (may be null) is polled per chunk of seeds and
+// every ~1000 lock-step rounds: Cancelled "cancelled during streamlines" / "... path lines";
+// progress is seeds done / seeds, ending at 1.
 absl::StatusOr<CurveSet> TraceStreamlines(const VelocitySource& source,
                                           std::span<const Vec3> seeds, const CurveParams& params,
-                                          std::span<const AttributeSpec> attributes = {});
+                                          std::span<const AttributeSpec> attributes = {},
+                                          const OperationControl* control = nullptr);
 
 // Path lines released at seed_times[i] (or params.seed_time when seed_times is empty); they
 // end with kEndOfData where the source's time range ends.
@@ -72,7 +76,8 @@ absl::StatusOr<CurveSet> TracePathlines(const VelocitySource& source,
                                         std::span<const Vec3> seeds,
                                         std::span<const double> seed_times,
                                         const CurveParams& params,
-                                        std::span<const AttributeSpec> attributes = {});
+                                        std::span<const AttributeSpec> attributes = {},
+                                        const OperationControl* control = nullptr);
 
 // One polyline per seed in seed order (empty ones included). Point arrays "time",
 // "arc_length", "seed_id", "speed", "velocity" and the attributes; cell arrays "seed_id",
@@ -84,10 +89,10 @@ mesh::PolyData ToPolyData(const CurveSet& curves, int num_threads = 0);
 // built; vertices go once through per-thread huge-page arenas into huge-page PolyData arrays.
 absl::StatusOr<mesh::PolyData> TraceStreamlinesToPolyData(
     const VelocitySource& source, std::span<const Vec3> seeds, const CurveParams& params,
-    std::span<const AttributeSpec> attributes = {});
+    std::span<const AttributeSpec> attributes = {}, const OperationControl* control = nullptr);
 absl::StatusOr<mesh::PolyData> TracePathlinesToPolyData(
     const VelocitySource& source, std::span<const Vec3> seeds,
     std::span<const double> seed_times, const CurveParams& params,
-    std::span<const AttributeSpec> attributes = {});
+    std::span<const AttributeSpec> attributes = {}, const OperationControl* control = nullptr);
 
 }  // namespace clearflow::integrate

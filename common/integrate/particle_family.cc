@@ -7,6 +7,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "common/integrate/curve_tracer.h"
+#include "common/integrate/operation_progress.h"
 
 namespace clearflow::integrate {
 
@@ -90,9 +91,15 @@ void Advance(const Source& source, const IntegratorParams& ip, double t_to, Part
   p->why = why;
 }
 
+// Particles advanced between two cancellation polls inside a parallel advance.
+constexpr int64_t kParticlesPerPoll = 64;
+
+// The snapshots, or an empty vector once progress says the operation was cancelled (polled
+// per release / output step and every kParticlesPerPoll particles; progress is output times
+// done / output times).
 template <class Source>
 std::vector<FamilySnapshot> Run(const Source& source, std::span<const Vec3> seeds,
-                                const FamilyParams& fp) {
+                                const FamilyParams& fp, OperationProgress* progress) {
   const int threads = fp.num_threads > 0 ? fp.num_threads : omp_get_max_threads();
   std::vector<Particle> particles;
   std::vector<FamilySnapshot> out;
@@ -105,8 +112,15 @@ std::vector<FamilySnapshot> Run(const Source& source, std::span<const Vec3> seed
                            fp.release_times[next_release] <= t_out;
       const double t_to = release ? fp.release_times[next_release] : t_out;
       const int64_t n = int64_t(particles.size());
+      if (progress->Cancelled()) return {};
 #pragma omp parallel for schedule(dynamic, 64) num_threads(threads) if (n >= 64)
-      for (int64_t i = 0; i < n; ++i) Advance(source, fp.integrator, t_to, &particles[size_t(i)]);
+      for (int64_t i = 0; i < n; ++i) {
+        // Once cancelled, the remaining iterations only test the shared flag.
+        if (i % kParticlesPerPoll == 0 ? progress->Cancelled() : progress->WasCancelled())
+          continue;
+        Advance(source, fp.integrator, t_to, &particles[size_t(i)]);
+      }
+      if (progress->WasCancelled()) return {};
       if (!release) break;
       for (size_t s = 0; s < ns; ++s) {
         Particle p{seeds[s], Vec3::Zero(), t_to};
@@ -129,6 +143,7 @@ std::vector<FamilySnapshot> Run(const Source& source, std::span<const Vec3> seed
       snap.termination.push_back(p.alive ? Termination::kNone : p.why);
     }
     out.push_back(std::move(snap));
+    progress->Report(double(out.size()) / double(fp.output_times.size()));
   }
   return out;
 }
@@ -137,13 +152,21 @@ std::vector<FamilySnapshot> Run(const Source& source, std::span<const Vec3> seed
 
 absl::StatusOr<std::vector<FamilySnapshot>> AdvectFamily(const VelocitySource& source,
                                                          std::span<const Vec3> seeds,
-                                                         const FamilyParams& params) {
+                                                         const FamilyParams& params,
+                                                         const OperationControl* control) {
   if (absl::Status s = params.Validate(seeds.size()); !s.ok()) return s;
-  if (const auto* s = dynamic_cast<const SteadyVelocitySource*>(&source))
-    return Run(*s, seeds, params);
-  if (const auto* u = dynamic_cast<const UnsteadyVelocitySource*>(&source))
-    return Run(*u, seeds, params);
-  return Run(source, seeds, params);
+  OperationProgress progress(control, kFamilyStage);
+  if (progress.Cancelled()) return CancelledDuring(kFamilyStage);
+  std::vector<FamilySnapshot> out;
+  if (const auto* s = dynamic_cast<const SteadyVelocitySource*>(&source)) {
+    out = Run(*s, seeds, params, &progress);
+  } else if (const auto* u = dynamic_cast<const UnsteadyVelocitySource*>(&source)) {
+    out = Run(*u, seeds, params, &progress);
+  } else {
+    out = Run(source, seeds, params, &progress);
+  }
+  if (progress.WasCancelled()) return CancelledDuring(kFamilyStage);
+  return out;
 }
 
 namespace {
@@ -154,14 +177,15 @@ void AddPoint(mesh::PolyData* pd, const Vec3& x) { pd->points.push_back(x.cast<f
 
 absl::StatusOr<std::vector<mesh::PolyData>> TimeLines(const VelocitySource& source,
                                                       std::span<const Vec3> curve_points,
-                                                      const FamilyParams& params) {
+                                                      const FamilyParams& params,
+                                                      const OperationControl* control) {
   if (curve_points.size() < 2)
     return absl::InvalidArgumentError(absl::StrCat("a seeding curve needs >= 2 points, got ",
                                                    curve_points.size()));
   FamilyParams p = params;
   if (p.release_times.size() > 1)
     p.release_times.erase(p.release_times.begin() + 1, p.release_times.end());
-  absl::StatusOr<std::vector<FamilySnapshot>> fam = AdvectFamily(source, curve_points, p);
+  absl::StatusOr<std::vector<FamilySnapshot>> fam = AdvectFamily(source, curve_points, p, control);
   if (!fam.ok()) return fam.status();
   std::vector<mesh::PolyData> out;
   const size_t n = curve_points.size();
@@ -191,8 +215,9 @@ absl::StatusOr<std::vector<mesh::PolyData>> TimeLines(const VelocitySource& sour
 
 absl::StatusOr<std::vector<mesh::PolyData>> StreakLines(const VelocitySource& source,
                                                         std::span<const Vec3> seeds,
-                                                        const FamilyParams& params) {
-  absl::StatusOr<std::vector<FamilySnapshot>> fam = AdvectFamily(source, seeds, params);
+                                                        const FamilyParams& params,
+                                                        const OperationControl* control) {
+  absl::StatusOr<std::vector<FamilySnapshot>> fam = AdvectFamily(source, seeds, params, control);
   if (!fam.ok()) return fam.status();
   std::vector<mesh::PolyData> out;
   const size_t ns = seeds.size();

@@ -13,10 +13,13 @@
 #include "common/integrate/integrator_params.h"
 #include "common/integrate/velocity_source.h"
 #include "common/mesh/poly_data.h"
+#include "common/status/operation_control.h"
 
 namespace clearflow::integrate {
 
 inline constexpr int64_t kMaxFamilyValues = 200'000'000;  // seeds x releases x outputs
+// The stage AdvectFamily reports progress under and names when cancelled.
+inline constexpr char kFamilyStage[] = "particle family";
 
 struct FamilyParams {
   IntegratorParams integrator;  // max_time / max_length apply per particle
@@ -35,21 +38,27 @@ struct FamilySnapshot {
   std::vector<Termination> termination;  // kNone while alive
 };
 
-// Errors: InvalidArgument for bad params, ResourceExhausted beyond kMaxFamilyValues.
+// Errors: InvalidArgument for bad params, ResourceExhausted beyond kMaxFamilyValues,
+// Cancelled "cancelled during particle family" when `control` (may be null; polled per
+// release / output step and every 64 particles) is cancelled. Progress (stage kFamilyStage):
+// output times done / output times.
 absl::StatusOr<std::vector<FamilySnapshot>> AdvectFamily(const VelocitySource& source,
                                                          std::span<const Vec3> seeds,
-                                                         const FamilyParams& params);
+                                                         const FamilyParams& params,
+                                                         const OperationControl* control = nullptr);
 
 // Time lines: the seeding curve's points released once at release_times[0]; one polyline
 // per output time (split where particles died), point arrays "q" (index / (n - 1)) and "time".
 absl::StatusOr<std::vector<mesh::PolyData>> TimeLines(const VelocitySource& source,
                                                       std::span<const Vec3> curve_points,
-                                                      const FamilyParams& params);
+                                                      const FamilyParams& params,
+                                                      const OperationControl* control = nullptr);
 // Streak lines: each seed releases a particle at every release time; at each output time one
 // polyline per seed (in seed order) through its living particles, newest (at the seed) first;
 // point arrays "release_time", "time", "seed_id".
 absl::StatusOr<std::vector<mesh::PolyData>> StreakLines(const VelocitySource& source,
                                                         std::span<const Vec3> seeds,
-                                                        const FamilyParams& params);
+                                                        const FamilyParams& params,
+                                                        const OperationControl* control = nullptr);
 
 }  // namespace clearflow::integrate

@@ -9,6 +9,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "common/integrate/curve_tracer.h"
+#include "common/integrate/operation_progress.h"
 #include "common/surface/mesh_quality.h"
 #include "common/surface/surface_attributes.h"
 
@@ -178,9 +179,11 @@ class FrontAdvancer {
   double data_left_;
 };
 
+// The surface, or an empty one once progress says the operation was cancelled (polled per
+// front; progress is xi / xi_end).
 template <class Field>
 IntegralSurface Build(const Field& field, const SeedingCurve& curve, const StreamSurfaceParams& p,
-                      double t0, double data_left) {
+                      double t0, double data_left, integrate::OperationProgress* progress) {
   const double sign = p.direction == integrate::Direction::kBackward ? -1.0 : 1.0;
   const int threads = p.num_threads > 0 ? p.num_threads : omp_get_max_threads();
   const double max_edge2 = p.max_edge_length * p.max_edge_length;
@@ -225,6 +228,8 @@ IntegralSurface Build(const Field& field, const SeedingCurve& curve, const Strea
   double xi = 0.0;
   out.end = SurfaceEnd::kMaxTime;
   while (xi < xi_end * (1 - 1e-12)) {
+    progress->Report(xi / xi_end);
+    if (progress->Cancelled()) return IntegralSurface();
     if (front.empty()) {
       out.end = SurfaceEnd::kAllTerminated;
       break;
@@ -351,9 +356,11 @@ IntegralSurface Build(const Field& field, const SeedingCurve& curve, const Strea
 absl::StatusOr<IntegralSurface> Run(const integrate::VelocitySource& source,
                                     const SeedingCurve& curve, const StreamSurfaceParams& params,
                                     std::span<const integrate::AttributeSpec> attributes,
-                                    bool path_surface) {
+                                    bool path_surface, const OperationControl* control) {
   if (absl::Status s = params.Validate(); !s.ok()) return s;
   if (absl::Status s = CheckAttributes(source, attributes); !s.ok()) return s;
+  integrate::OperationProgress progress(control, path_surface ? "path surface" : "stream surface");
+  if (progress.Cancelled()) return CancelledDuring(progress.stage());
   const double sign = params.direction == integrate::Direction::kBackward ? -1.0 : 1.0;
   IntegralSurface out;
   auto go = [&](const auto& src) {
@@ -362,10 +369,10 @@ absl::StatusOr<IntegralSurface> Run(const integrate::VelocitySource& source,
       const double data_left =
           sign > 0 ? src.EndTime() - params.seed_time : params.seed_time - src.StartTime();
       const integrate::SourceField<Source> field{src};
-      out = Build(field, curve, params, params.seed_time, data_left);
+      out = Build(field, curve, params, params.seed_time, data_left, &progress);
     } else {
       const integrate::FrozenField<Source> field{src, params.seed_time};
-      out = Build(field, curve, params, 0.0, HUGE_VAL);
+      out = Build(field, curve, params, 0.0, HUGE_VAL, &progress);
     }
   };
   if (path_surface && !(params.seed_time >= source.StartTime() &&
@@ -381,7 +388,9 @@ absl::StatusOr<IntegralSurface> Run(const integrate::VelocitySource& source,
   } else {
     go(source);
   }
+  if (progress.WasCancelled()) return CancelledDuring(progress.stage());
   SampleSurfaceAttributes(source, attributes, &out.mesh);
+  progress.Report(1.0);
   return out;
 }
 
@@ -389,14 +398,16 @@ absl::StatusOr<IntegralSurface> Run(const integrate::VelocitySource& source,
 
 absl::StatusOr<IntegralSurface> StreamSurface(
     const integrate::VelocitySource& source, const SeedingCurve& curve,
-    const StreamSurfaceParams& params, std::span<const integrate::AttributeSpec> attributes) {
-  return Run(source, curve, params, attributes, false);
+    const StreamSurfaceParams& params, std::span<const integrate::AttributeSpec> attributes,
+    const OperationControl* control) {
+  return Run(source, curve, params, attributes, false, control);
 }
 
 absl::StatusOr<IntegralSurface> PathSurface(
     const integrate::VelocitySource& source, const SeedingCurve& curve,
-    const StreamSurfaceParams& params, std::span<const integrate::AttributeSpec> attributes) {
-  return Run(source, curve, params, attributes, true);
+    const StreamSurfaceParams& params, std::span<const integrate::AttributeSpec> attributes,
+    const OperationControl* control) {
+  return Run(source, curve, params, attributes, true, control);
 }
 
 }  // namespace clearflow::surface

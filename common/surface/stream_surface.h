@@ -20,6 +20,7 @@
 #include "common/integrate/integrator_params.h"
 #include "common/integrate/velocity_source.h"
 #include "common/mesh/poly_data.h"
+#include "common/status/operation_control.h"
 #include "common/surface/seeding.h"
 
 namespace clearflow::surface {
@@ -64,15 +65,19 @@ struct IntegralSurface {
   SurfaceEnd end = SurfaceEnd::kMaxTime;
 };
 
+// `control` (may be null) is polled once per front: Cancelled "cancelled during stream
+// surface" ("... path surface"); progress is the front's xi / the last front's, ending at 1.
 absl::StatusOr<IntegralSurface> StreamSurface(
     const integrate::VelocitySource& source, const SeedingCurve& curve,
     const StreamSurfaceParams& params,
-    std::span<const integrate::AttributeSpec> attributes = {});
+    std::span<const integrate::AttributeSpec> attributes = {},
+    const OperationControl* control = nullptr);
 
 // The same front, advected through the time-dependent field from seed_time on.
 absl::StatusOr<IntegralSurface> PathSurface(
     const integrate::VelocitySource& source, const SeedingCurve& curve,
     const StreamSurfaceParams& params,
-    std::span<const integrate::AttributeSpec> attributes = {});
+    std::span<const integrate::AttributeSpec> attributes = {},
+    const OperationControl* control = nullptr);
 
 }  // namespace clearflow::surface

@@ -41,7 +41,8 @@ mesh::PolyData GridMesh(const integrate::FamilySnapshot& s, int64_t n_i, int64_t
 
 absl::StatusOr<std::vector<mesh::PolyData>> TimeSurfaces(const integrate::VelocitySource& source,
                                                          const SeedingPatch& patch,
-                                                         const TimeSurfaceParams& params) {
+                                                         const TimeSurfaceParams& params,
+                                                         const OperationControl* control) {
   if (absl::Status s = patch.Validate(); !s.ok()) return s;
   std::vector<Vec3> seeds;
   mesh::DataArray p_arr{"p", 1, {}}, q_arr{"q", 1, {}};
@@ -58,10 +59,11 @@ absl::StatusOr<std::vector<mesh::PolyData>> TimeSurfaces(const integrate::Veloci
   fp.output_times = params.output_times;
   fp.num_threads = params.num_threads;
   absl::StatusOr<std::vector<integrate::FamilySnapshot>> fam =
-      integrate::AdvectFamily(source, seeds, fp);
+      integrate::AdvectFamily(source, seeds, fp, control);
   if (!fam.ok()) return fam.status();
   std::vector<mesh::PolyData> out;
   for (const integrate::FamilySnapshot& s : *fam) {
+    if (IsCancelled(control)) return CancelledDuring("time surfaces");
     mesh::PolyData pd = GridMesh(s, patch.res_p, patch.res_q);
     pd.point_data.push_back(p_arr);
     pd.point_data.push_back(q_arr);
@@ -73,7 +75,7 @@ absl::StatusOr<std::vector<mesh::PolyData>> TimeSurfaces(const integrate::Veloci
 
 absl::StatusOr<std::vector<mesh::PolyData>> StreakSurfaces(
     const integrate::VelocitySource& source, const SeedingCurve& curve,
-    const StreakSurfaceParams& params) {
+    const StreakSurfaceParams& params, const OperationControl* control) {
   const int ns = curve.Samples();
   std::vector<Vec3> seeds;
   for (int i = 0; i < ns; ++i) seeds.push_back(curve.At(double(i) / (ns - 1)));
@@ -83,10 +85,11 @@ absl::StatusOr<std::vector<mesh::PolyData>> StreakSurfaces(
   fp.output_times = params.output_times;
   fp.num_threads = params.num_threads;
   absl::StatusOr<std::vector<integrate::FamilySnapshot>> fam =
-      integrate::AdvectFamily(source, seeds, fp);
+      integrate::AdvectFamily(source, seeds, fp, control);
   if (!fam.ok()) return fam.status();
   std::vector<mesh::PolyData> out;
   for (const integrate::FamilySnapshot& s : *fam) {
+    if (IsCancelled(control)) return CancelledDuring("streak surfaces");
     mesh::PolyData pd = GridMesh(s, ns, s.rows);
     mesh::DataArray q{"q", 1, {}}, r{"release_time", 1, {}};
     for (int64_t k = 0; k < s.rows; ++k)

@@ -10,6 +10,7 @@
 #include "common/integrate/particle_family.h"
 #include "common/integrate/velocity_source.h"
 #include "common/mesh/poly_data.h"
+#include "common/status/operation_control.h"
 #include "common/surface/seeding.h"
 
 namespace clearflow::surface {
@@ -23,9 +24,12 @@ struct TimeSurfaceParams {
 
 // One mesh per output time; point arrays "p", "q" (seed parameters), "time", "alive",
 // "velocity", "normals". Vertex (i, j) of the res_p x res_q patch is index i + res_p * j.
+// `control` (may be null) as in integrate::AdvectFamily (stage "particle family"), also
+// polled per output mesh.
 absl::StatusOr<std::vector<mesh::PolyData>> TimeSurfaces(const integrate::VelocitySource& source,
                                                          const SeedingPatch& patch,
-                                                         const TimeSurfaceParams& params);
+                                                         const TimeSurfaceParams& params,
+                                                         const OperationControl* control = nullptr);
 
 struct StreakSurfaceParams {
   integrate::IntegratorParams integrator;
@@ -38,6 +42,6 @@ struct StreakSurfaceParams {
 // "time", "alive", "velocity", "normals". Vertex (row k, sample i) is k * samples + i.
 absl::StatusOr<std::vector<mesh::PolyData>> StreakSurfaces(
     const integrate::VelocitySource& source, const SeedingCurve& curve,
-    const StreakSurfaceParams& params);
+    const StreakSurfaceParams& params, const OperationControl* control = nullptr);
 
 }  // namespace clearflow::surface
