@@ -2,6 +2,7 @@
 // scenes (anchors/vtk/RESULTS.md rows 4a-4c), time to first frame and PNG encode time.
 //   clearflow_render_bench [--frames N] [--case all|glyphs|mesh|oit|png|ttff|one|expanded] [--png-dir D]
 //                          [--mesh-raw F] [--points-raw F]   (the anchor's own geometry, see below)
+//                          [--lighting auto|pixel|vertex] [--size WxH]
 // `--case ttff` is meant to run in a fresh process: it times context creation + shader
 // compilation + scene upload + the first frame, from the start of main().
 #include <time.h>
@@ -181,6 +182,7 @@ Camera Fit(const clearflow::render::PreparedScene& p, float zoom) {
 const char* g_png_dir = nullptr;  // --png-dir: save the last frame of each case
 
 int g_width = 1024, g_height = 768;
+clearflow::render::Lighting g_lighting = clearflow::render::Lighting::kAuto;  // --lighting auto|pixel|vertex
 int g_msaa = 0;  // the VTK anchors ran without MSAA; --case msaa measures 4x  // --size WxH (diagnostics: fill- vs vertex-bound)
 
 RenderSettings Settings() {
@@ -188,6 +190,7 @@ RenderSettings Settings() {
   s.width = g_width;
   s.height = g_height;
   s.msaa_samples = g_msaa;
+  s.lighting = g_lighting;
   s.background_top = s.background_bottom = {0.1f, 0.1f, 0.15f, 1};
   return s;
 }
@@ -245,6 +248,12 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--mesh-raw") && i + 1 < argc) g_mesh_raw = argv[++i];
     else if (!std::strcmp(argv[i], "--size") && i + 1 < argc) std::sscanf(argv[++i], "%dx%d", &g_width, &g_height);
     else if (!std::strcmp(argv[i], "--points-raw") && i + 1 < argc) g_points_raw = argv[++i];
+    else if (!std::strcmp(argv[i], "--lighting") && i + 1 < argc) {
+      const std::string mode = argv[++i];
+      g_lighting = mode == "pixel"    ? clearflow::render::Lighting::kPerPixel
+                   : mode == "vertex" ? clearflow::render::Lighting::kPerVertex
+                                      : clearflow::render::Lighting::kAuto;
+    }
   }
   if (which == "ttff") {
     // Scene data is built before the clock starts (as the anchor, whose data exists before its

@@ -8,6 +8,7 @@
 #include "absl/strings/str_format.h"
 #include "common/status/status_macros.h"
 #include "server/render/glyph_geometry.h"
+#include "server/render/mesh_order.h"
 
 namespace clearflow::render {
 namespace {
@@ -35,23 +36,33 @@ struct Bounds {
   bool Valid() const { return lo.x() <= hi.x(); }
 };
 
-// Interleaved pos, normal, scalar.
+// Interleaved pos, normal, scalar; large meshes in cache-friendly order (mesh_order.h).
 MeshDraw UploadMesh(const std::vector<Vec3f>& pos, const std::vector<Vec3f>& nrm, const std::vector<float>& scalars,
-                    const std::vector<std::array<unsigned, 3>>& tris, const Paint& paint) {
+                    const std::vector<std::array<unsigned, 3>>& triangles, const Paint& paint) {
+  LocalityOrder order;
+  if (triangles.size() >= kReorderMinTriangles) order = OrderForLocality(pos, triangles);
+  const bool reordered = !order.old_of_new.empty();
+  const std::vector<std::array<unsigned, 3>>* tris = reordered ? &order.triangles : &triangles;
   std::vector<float> data(pos.size() * 7);
   for (size_t i = 0; i < pos.size(); ++i) {
+    const size_t j = reordered ? order.old_of_new[i] : i;
     float* d = &data[i * 7];
-    d[0] = pos[i].x(); d[1] = pos[i].y(); d[2] = pos[i].z();
-    d[3] = nrm[i].x(); d[4] = nrm[i].y(); d[5] = nrm[i].z();
-    d[6] = scalars.empty() ? 0.0f : scalars[i];
+    d[0] = pos[j].x(); d[1] = pos[j].y(); d[2] = pos[j].z();
+    d[3] = nrm[j].x(); d[4] = nrm[j].y(); d[5] = nrm[j].z();
+    d[6] = scalars.empty() ? 0.0f : scalars[j];
   }
+  Bounds box;
+  for (const Vec3f& p : pos) box.Add(p);
+  double area = 0;
+  for (const auto& t : triangles) area += 0.5 * static_cast<double>((pos[t[1]] - pos[t[0]]).cross(pos[t[2]] - pos[t[0]]).norm());
   MeshDraw m;
   m.paint = paint;
+  m.extent = {box.lo, box.hi, triangles.empty() ? 0.0 : area / static_cast<double>(triangles.size())};
   glCreateVertexArrays(1, &m.vao);
   glCreateBuffers(1, &m.vbo);
   glCreateBuffers(1, &m.ibo);
   glNamedBufferStorage(m.vbo, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), 0);
-  glNamedBufferStorage(m.ibo, static_cast<GLsizeiptr>(tris.size() * sizeof(tris[0])), tris.data(), 0);
+  glNamedBufferStorage(m.ibo, static_cast<GLsizeiptr>(tris->size() * sizeof((*tris)[0])), tris->data(), 0);
   glVertexArrayVertexBuffer(m.vao, 0, m.vbo, 0, 7 * sizeof(float));
   glVertexArrayElementBuffer(m.vao, m.ibo);
   const GLuint offsets[3] = {0, 3, 6}, sizes[3] = {3, 3, 1};
@@ -60,7 +71,7 @@ MeshDraw UploadMesh(const std::vector<Vec3f>& pos, const std::vector<Vec3f>& nrm
     glVertexArrayAttribFormat(m.vao, a, static_cast<GLint>(sizes[a]), GL_FLOAT, GL_FALSE, offsets[a] * sizeof(float));
     glVertexArrayAttribBinding(m.vao, a, 0);
   }
-  m.index_count = static_cast<GLsizei>(tris.size() * 3);
+  m.index_count = static_cast<GLsizei>(tris->size() * 3);
   return m;
 }
 

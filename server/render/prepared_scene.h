@@ -28,10 +28,18 @@ struct Paint {
   bool Transparent() const { return opacity * color[3] < 0.999f; }
 };
 
+// Where an object lies and how large its triangles are, for the per-frame shading-rate choice
+// (shading_rate.h).
+struct Extent {
+  Vec3f lo = Vec3f::Zero(), hi = Vec3f::Zero();
+  double mean_triangle_area = 0;  // world units^2
+};
+
 struct MeshDraw {
   GLuint vao = 0, vbo = 0, ibo = 0;
   GLsizei index_count = 0;
   Paint paint;
+  Extent extent;
 };
 
 struct LineDraw {

@@ -19,6 +19,7 @@
 #include "server/render/legend.h"
 #include "server/render/prepared_scene.h"
 #include "server/render/shaders.h"
+#include "server/render/shading_rate.h"
 
 namespace clearflow::render {
 
@@ -65,7 +66,9 @@ absl::Status CheckFbo(GLuint fbo, const char* what) {
 struct Renderer::Impl {
   std::unique_ptr<EglContext> context;
   int max_side = 0, max_samples = 0;
-  GLuint mesh_prog = 0, glyph_prog = 0, hatch_prog = 0, line_prog = 0, bg_prog = 0, composite_prog = 0, edge_prog = 0;
+  // [0] lit per pixel, [1] lit per vertex (shading_rate.h).
+  std::array<GLuint, 2> mesh_prog{}, glyph_prog{};
+  GLuint hatch_prog = 0, line_prog = 0, bg_prog = 0, composite_prog = 0, edge_prog = 0;
   GLuint empty_vao = 0;
   std::array<GlyphUnit, kNumGlyphUnits> units{};
   std::map<MapKey, GLuint> map_textures;
@@ -83,24 +86,35 @@ struct Renderer::Impl {
       glDeleteBuffers(1, &u.vbo);
       glDeleteBuffers(1, &u.ibo);
     }
-    for (GLuint p : {mesh_prog, glyph_prog, hatch_prog, line_prog, bg_prog, composite_prog, edge_prog}) glDeleteProgram(p);
+    for (GLuint p : {mesh_prog[0], mesh_prog[1], glyph_prog[0], glyph_prog[1], hatch_prog, line_prog, bg_prog,
+                     composite_prog, edge_prog}) {
+      glDeleteProgram(p);
+    }
     glDeleteVertexArrays(1, &empty_vao);
   }
 
   absl::Status Init() {
-    const std::string fs_head = std::string("#version 450 core\n") + shaders::kFragmentCommon;
-    ASSIGN_OR_RETURN(mesh_prog, LinkProgram("mesh", shaders::kMeshVertex, "", fs_head + shaders::kMeshFragment));
-    // Glyph shader variants: HATCH adds the strain-ellipsoid varyings only where they are used.
-    auto variant = [](const std::string& src, int hatch) {
-      const size_t eol = src.find('\n') + 1;  // after #version
-      return src.substr(0, eol) + "#define HATCH " + std::to_string(hatch) + "\n" + src.substr(eol);
+    // "#version" + defines + the shared lighting snippet + the stage (shaders.h).
+    auto source = [](const char* body, int vertex_lit, int hatch, bool fragment) {
+      std::string s = absl::StrFormat("%s#define VERTEX_LIT %d\n#define HATCH %d\n", shaders::kVersion, vertex_lit, hatch);
+      s += shaders::kShading;
+      if (fragment) s += shaders::kFragmentCommon;
+      return s + body;
     };
-    const std::string glyph_fs = fs_head + shaders::kGlyphFragment;
-    ASSIGN_OR_RETURN(glyph_prog, LinkProgram("glyph", variant(shaders::kGlyphVertex, 0), "", variant(glyph_fs, 0)));
-    ASSIGN_OR_RETURN(hatch_prog, LinkProgram("glyph (hatched)", variant(shaders::kGlyphVertex, 1), "",
-                                             variant(glyph_fs, 1)));
-    ASSIGN_OR_RETURN(line_prog, LinkProgram("lit line", shaders::kLineVertex, shaders::kLineGeometry,
-                                            fs_head + shaders::kLineFragment));
+    for (int lit = 0; lit < 2; ++lit) {
+      ASSIGN_OR_RETURN(mesh_prog[static_cast<size_t>(lit)],
+                       LinkProgram(lit ? "mesh (vertex lit)" : "mesh", source(shaders::kMeshVertex, lit, 0, false), "",
+                                   source(shaders::kMeshFragment, lit, 0, true)));
+      ASSIGN_OR_RETURN(glyph_prog[static_cast<size_t>(lit)],
+                       LinkProgram(lit ? "glyph (vertex lit)" : "glyph", source(shaders::kGlyphVertex, lit, 0, false),
+                                   "", source(shaders::kGlyphFragment, lit, 0, true)));
+    }
+    // Strain ellipsoids: HATCH adds the varyings of the compression rings, always lit per pixel.
+    ASSIGN_OR_RETURN(hatch_prog, LinkProgram("glyph (hatched)", source(shaders::kGlyphVertex, 0, 1, false), "",
+                                             source(shaders::kGlyphFragment, 0, 1, true)));
+    ASSIGN_OR_RETURN(line_prog, LinkProgram("lit line", source(shaders::kLineVertex, 0, 0, false),
+                                            std::string(shaders::kVersion) + shaders::kLineGeometry,
+                                            source(shaders::kLineFragment, 0, 0, true)));
     ASSIGN_OR_RETURN(bg_prog, LinkProgram("background", shaders::kFullscreenVertex, "", shaders::kBackgroundFragment));
     ASSIGN_OR_RETURN(composite_prog,
                      LinkProgram("oit composite", shaders::kFullscreenVertex, "", shaders::kCompositeFragment));
@@ -207,18 +221,26 @@ struct Renderer::Impl {
     glBindTextureUnit(0, p.use_map ? MapTexture(p.map) : 0);
   }
 
-  // Draws the opaque (transparent_pass = false) or transparent items.
+  // Draws the opaque (transparent_pass = false) or transparent items. `vertex_lit` holds the
+  // shading-rate choice per mesh, then per glyph set.
   void DrawItems(const PreparedSceneImpl& scene, bool transparent_pass, const Eigen::Matrix4f& view,
                  const Eigen::Matrix4f& proj, const Camera& cam, const Eigen::Vector2f& range,
-                 const RenderSettings& s) {
+                 const RenderSettings& s, const std::vector<bool>& vertex_lit) {
     const int oit = transparent_pass ? 1 : 0;
-    glUseProgram(mesh_prog);
-    SetCommon(mesh_prog, view, proj, cam, range, s, oit);
-    for (const MeshDraw& m : scene.meshes) {
-      if (m.paint.Transparent() != transparent_pass) continue;
-      SetPaint(mesh_prog, m.paint);
-      glBindVertexArray(m.vao);
-      glDrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr);
+    for (size_t lit = 0; lit < 2; ++lit) {
+      bool used = false;
+      for (size_t i = 0; i < scene.meshes.size(); ++i) {
+        const MeshDraw& m = scene.meshes[i];
+        if (m.paint.Transparent() != transparent_pass || vertex_lit[i] != (lit == 1)) continue;
+        if (!used) {
+          glUseProgram(mesh_prog[lit]);
+          SetCommon(mesh_prog[lit], view, proj, cam, range, s, oit);
+          used = true;
+        }
+        SetPaint(mesh_prog[lit], m.paint);
+        glBindVertexArray(m.vao);
+        glDrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr);
+      }
     }
     if (!scene.lines.empty()) {
       glUseProgram(line_prog);
@@ -233,11 +255,15 @@ struct Renderer::Impl {
     }
     if (!scene.glyphs.empty()) {
       const size_t b = transparent_pass ? 1 : 0;
-      for (const GLuint prog : {glyph_prog, hatch_prog}) {
+      for (const GLuint prog : {glyph_prog[0], glyph_prog[1], hatch_prog}) {
         glUseProgram(prog);
         SetCommon(prog, view, proj, cam, range, s, oit);
-        for (const GlyphDraw& g : scene.glyphs) {
-          if (g.count[b] == 0 || (g.kind == GlyphKind::kStrainEllipsoid) != (prog == hatch_prog)) continue;
+        for (size_t i = 0; i < scene.glyphs.size(); ++i) {
+          const GlyphDraw& g = scene.glyphs[i];
+          const GLuint wanted = g.kind == GlyphKind::kStrainEllipsoid ? hatch_prog
+                                : vertex_lit[scene.meshes.size() + i] ? glyph_prog[1]
+                                                                       : glyph_prog[0];
+          if (g.count[b] == 0 || wanted != prog) continue;
           SetUniform(prog, "u_opacity", transparent_pass ? g.opacity : 1.0f);
           // Glyphs are closed, outward-wound shapes: culling back faces halves triangle setup.
           if (g.cull) glEnable(GL_CULL_FACE); else glDisable(GL_CULL_FACE);
@@ -384,7 +410,15 @@ absl::StatusOr<Frame> Renderer::Render(const PreparedScene& base, const Camera& 
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   if (samples > 1) glEnable(GL_MULTISAMPLE);
-  im.DrawItems(scene, false, view, proj, cam, range, s);
+  // Shading rate per object (shading_rate.h): per-vertex lighting where triangles are tiny on screen.
+  std::vector<bool> vertex_lit;
+  vertex_lit.reserve(scene.meshes.size() + scene.glyphs.size());
+  for (const MeshDraw& m : scene.meshes) {
+    const Extent& e = m.extent;
+    vertex_lit.push_back(UseVertexLighting(s.lighting, e.mean_triangle_area, PixelsPerUnit(e.lo, e.hi, view, proj, h)));
+  }
+  for (size_t i = 0; i < scene.glyphs.size(); ++i) vertex_lit.push_back(s.lighting == Lighting::kPerVertex);
+  im.DrawItems(scene, false, view, proj, cam, range, s, vertex_lit);
   if (samples > 1) {
     glBlitNamedFramebuffer(t.ms_fbo, t.fbo, 0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);
   }
@@ -418,7 +452,7 @@ absl::StatusOr<Frame> Renderer::Render(const PreparedScene& base, const Camera& 
     glEnable(GL_BLEND);
     glBlendFunci(0, GL_ONE, GL_ONE);
     glBlendFunci(1, GL_ZERO, GL_ONE_MINUS_SRC_COLOR);
-    im.DrawItems(scene, true, view, proj, cam, range, s);
+    im.DrawItems(scene, true, view, proj, cam, range, s, vertex_lit);
     glDepthMask(GL_TRUE);
     glDisable(GL_DEPTH_TEST);
     glBindFramebuffer(GL_FRAMEBUFFER, t.color_fbo);

@@ -16,6 +16,7 @@
 #include "server/render/egl_context.h"
 #include "server/render/image.h"
 #include "server/render/scene.h"
+#include "server/render/shading_rate.h"
 
 namespace clearflow::render {
 
@@ -40,6 +41,9 @@ struct RenderSettings {
   float silhouette_threshold = 0.03f;  // relative linear-depth jump
   Rgba silhouette_color = Rgba(0.08f, 0.08f, 0.1f, 0.9f);
   float ambient = 0.22f, specular = 0.35f, shininess = 48.0f;
+  // Per-pixel or per-vertex lighting of meshes and glyphs; kAuto lights per vertex only objects
+  // whose triangles are below ~2 px on screen (shading_rate.h), where the images agree.
+  Lighting lighting = Lighting::kAuto;
   bool read_depth = false;
   // Near / far planes come from the scene bounds; objects behind the eye are clipped.
 };

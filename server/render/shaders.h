@@ -1,16 +1,59 @@
-// GLSL 4.50 sources. Lighting: Blinn-Phong, two-sided (back faces use the flipped normal), a key
-// light near the view direction plus a weak fill; all in view space. Transparent fragments go to
+// GLSL 4.50 sources. Lighting: Blinn-Phong, two-sided (the normal is turned towards the viewer), a
+// key light near the view direction plus a weak fill; all in view space. Transparent fragments go to
 // weighted blended OIT targets (McGuire & Bavoil 2013), selected by u_oit.
+//
+// Programs are assembled as "#version 450 core" + defines + snippets + body (renderer.cc):
+// kShading (lighting + colour map, used by vertex and fragment stages alike, so per-vertex and
+// per-pixel lighting are the same formula), kFragmentCommon (OIT output), then the stage body.
+// Mesh and glyph programs come in two variants: VERTEX_LIT 0 lights every fragment, VERTEX_LIT 1
+// lights the vertices and interpolates the colour. The renderer picks the latter only where the
+// triangles are about a pixel or smaller on screen (shading_rate.h), where both give the same image.
 #pragma once
 
 namespace clearflow::render::shaders {
 
-// Shared fragment code: lighting and output (opaque colour, or OIT accum + revealage).
+inline constexpr const char* kVersion = "#version 450 core\n";
+
+// Lighting and colour mapping shared by all stages.
+inline constexpr const char* kShading = R"(
+uniform int u_ortho;
+uniform vec3 u_material;      // ambient, specular, shininess
+uniform int u_use_map;
+uniform vec4 u_color;
+uniform vec2 u_range;
+uniform sampler1D u_map;
+
+const vec3 kKeyLight = normalize(vec3(-0.35, 0.45, 1.0));
+const vec3 kFillLight = normalize(vec3(0.6, -0.3, 0.5));
+
+vec3 ViewDir(vec3 pos) { return u_ortho != 0 ? vec3(0, 0, 1) : normalize(-pos); }
+
+// Flat colour, or the scalar through the colour map (256 texels, centre-sampled).
+vec3 BaseColor(float scalar) {
+  if (u_use_map == 0) return u_color.rgb;
+  float span = u_range.y - u_range.x;
+  float t = span > 0.0 ? clamp((scalar - u_range.x) / span, 0.0, 1.0) : 0.5;
+  return textureLod(u_map, (t * 255.0 + 0.5) / 256.0, 0.0).rgb;
+}
+
+// Two-sided Blinn-Phong: the normal is turned towards the viewer, which lights the back side of a
+// surface like its front and also fixes interpolated normals that face away at silhouettes.
+vec3 Shade(vec3 base, vec3 normal, vec3 pos) {
+  vec3 n = normalize(normal);
+  vec3 v = ViewDir(pos);
+  if (dot(n, v) < 0.0) n = -n;
+  float kd = max(dot(n, kKeyLight), 0.0);
+  float kf = max(dot(n, kFillLight), 0.0);
+  vec3 h = normalize(kKeyLight + v);
+  float ks = kd > 0.0 ? pow(max(dot(n, h), 0.0), u_material.z) : 0.0;
+  return base * (u_material.x + 0.75 * kd + 0.2 * kf) + u_material.y * ks;
+}
+)";
+
+// Fragment output: opaque colour, or OIT accumulation + revealage.
 inline constexpr const char* kFragmentCommon = R"(
 uniform int u_oit;
-uniform int u_ortho;
 uniform vec2 u_depth_range;   // near, far (view-space distances)
-uniform vec3 u_material;      // ambient, specular, shininess
 uniform mat4 u_inv_proj;
 uniform vec2 u_viewport;
 layout(location = 0) out vec4 o_color;
@@ -22,22 +65,6 @@ vec3 ViewPos() {
   vec4 ndc = vec4(gl_FragCoord.xy / u_viewport * 2.0 - 1.0, gl_FragCoord.z * 2.0 - 1.0, 1.0);
   vec4 p = u_inv_proj * ndc;
   return p.xyz / p.w;
-}
-
-vec3 ViewDir(vec3 pos) { return u_ortho != 0 ? vec3(0, 0, 1) : normalize(-pos); }
-
-vec3 Shade(vec3 base, vec3 normal, vec3 pos) {
-  vec3 n = normalize(normal);
-  if (!gl_FrontFacing) n = -n;
-  vec3 v = ViewDir(pos);
-  if (dot(n, v) < 0.0) n = -n;  // interpolated normals can still face away at silhouettes
-  const vec3 l_key = normalize(vec3(-0.35, 0.45, 1.0));
-  const vec3 l_fill = normalize(vec3(0.6, -0.3, 0.5));
-  float kd = max(dot(n, l_key), 0.0);
-  float kf = max(dot(n, l_fill), 0.0);
-  vec3 h = normalize(l_key + v);
-  float ks = kd > 0.0 ? pow(max(dot(n, h), 0.0), u_material.z) : 0.0;
-  return base * (u_material.x + 0.75 * kd + 0.2 * kf) + u_material.y * ks;
 }
 
 void Emit(vec3 rgb, float alpha, float view_z) {
@@ -52,45 +79,54 @@ void Emit(vec3 rgb, float alpha, float view_z) {
   o_color = vec4(rgb * alpha, alpha) * w;
   o_reveal = vec4(alpha);
 }
+
+// Opaque frames need no depth: skip the reconstruction there.
+void EmitLit(vec3 rgb, float alpha) { Emit(rgb, alpha, u_oit != 0 ? ViewPos().z : 0.0); }
 )";
 
-inline constexpr const char* kMeshVertex = R"(#version 450 core
+inline constexpr const char* kMeshVertex = R"(
 layout(location = 0) in vec3 a_pos;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in float a_scalar;
 uniform mat4 u_view;
 uniform mat4 u_proj;
+#if VERTEX_LIT
+out vec3 v_rgb;
+#else
 out vec3 v_normal;
 out float v_scalar;
+#endif
 void main() {
   vec4 p = u_view * vec4(a_pos, 1.0);
+#if VERTEX_LIT
+  v_rgb = Shade(BaseColor(a_scalar), mat3(u_view) * a_normal, p.xyz);
+#else
   v_normal = mat3(u_view) * a_normal;
   v_scalar = a_scalar;
+#endif
   gl_Position = u_proj * p;
 }
 )";
 
 inline constexpr const char* kMeshFragment = R"(
+#if VERTEX_LIT
+in vec3 v_rgb;
+#else
 in vec3 v_normal;
 in float v_scalar;
-uniform int u_use_map;
-uniform vec4 u_color;
-uniform vec2 u_range;
+#endif
 uniform float u_opacity;
-uniform sampler1D u_map;
 void main() {
-  vec3 base = u_color.rgb;
-  if (u_use_map != 0) {
-    float span = u_range.y - u_range.x;
-    float t = span > 0.0 ? clamp((v_scalar - u_range.x) / span, 0.0, 1.0) : 0.5;
-    base = texture(u_map, (t * 255.0 + 0.5) / 256.0).rgb;
-  }
+#if VERTEX_LIT
+  EmitLit(v_rgb, u_opacity * u_color.a);
+#else
   vec3 pos = ViewPos();
-  Emit(Shade(base, v_normal, pos), u_opacity * u_color.a, pos.z);
+  Emit(Shade(BaseColor(v_scalar), v_normal, pos), u_opacity * u_color.a, pos.z);
+#endif
 }
 )";
 
-inline constexpr const char* kGlyphVertex = R"(#version 450 core
+inline constexpr const char* kGlyphVertex = R"(
 layout(location = 0) in vec3 a_pos;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in vec2 a_part_tint;
@@ -103,8 +139,13 @@ layout(location = 8) in vec4 i_color;
 layout(location = 9) in vec4 i_params;
 uniform mat4 u_view;
 uniform mat4 u_proj;
+#if VERTEX_LIT
+out vec3 v_rgb;
+flat out float v_alpha;
+#else
 out vec3 v_normal;
 flat out vec4 v_color;  // tint applied; constant per triangle (one part), so flat: no interpolation setup
+#endif
 #if HATCH
 out vec3 v_local;
 flat out vec4 v_params;
@@ -135,8 +176,15 @@ void main() {
   mat3 r = mat3(i_rot0, i_rot1, i_rot2);
   vec3 world = r * p + i_pos;
   vec4 pv = u_view * vec4(world, 1.0);
-  v_normal = mat3(u_view) * (r * (a_normal * ns));
-  v_color = vec4(mix(vec3(0.06), i_color.rgb, a_part_tint.y), i_color.a);
+  vec3 normal = mat3(u_view) * (r * (a_normal * ns));
+  vec3 tinted = mix(vec3(0.06), i_color.rgb, a_part_tint.y);
+#if VERTEX_LIT
+  v_rgb = Shade(tinted, normal, pv.xyz);
+  v_alpha = i_color.a;
+#else
+  v_normal = normal;
+  v_color = vec4(tinted, i_color.a);
+#endif
 #if HATCH
   v_local = a_pos;
   v_params = i_params;
@@ -146,14 +194,22 @@ void main() {
 )";
 
 inline constexpr const char* kGlyphFragment = R"(
+#if VERTEX_LIT
+in vec3 v_rgb;
+flat in float v_alpha;
+#else
 in vec3 v_normal;
 flat in vec4 v_color;
+#endif
 #if HATCH
 in vec3 v_local;
 flat in vec4 v_params;
 #endif
 uniform float u_opacity;
 void main() {
+#if VERTEX_LIT
+  EmitLit(v_rgb, v_alpha * u_opacity);
+#else
   vec3 base = v_color.rgb;
 #if HATCH  // strain ellipsoids: rings around compressive axes (a variant: fewer varyings otherwise)
   {
@@ -167,10 +223,11 @@ void main() {
 #endif
   vec3 pos = ViewPos();
   Emit(Shade(base, v_normal, pos), v_color.a * u_opacity, pos.z);
+#endif
 }
 )";
 
-inline constexpr const char* kLineVertex = R"(#version 450 core
+inline constexpr const char* kLineVertex = R"(
 layout(location = 0) in vec3 a_pos;
 layout(location = 1) in vec3 a_tangent;
 layout(location = 2) in float a_scalar;
@@ -186,7 +243,7 @@ void main() {
 )";
 
 // Expands each segment to a screen-aligned quad `u_width_px` wide.
-inline constexpr const char* kLineGeometry = R"(#version 450 core
+inline constexpr const char* kLineGeometry = R"(
 layout(lines) in;
 layout(triangle_strip, max_vertices = 4) out;
 in vec3 g_pos[];
@@ -228,22 +285,12 @@ in vec3 v_pos;
 in vec3 v_tangent;
 in float v_scalar;
 in float v_across;
-uniform int u_use_map;
-uniform vec4 u_color;
-uniform vec2 u_range;
 uniform float u_opacity;
-uniform sampler1D u_map;
 void main() {
-  vec3 base = u_color.rgb;
-  if (u_use_map != 0) {
-    float span = u_range.y - u_range.x;
-    float t = span > 0.0 ? clamp((v_scalar - u_range.x) / span, 0.0, 1.0) : 0.5;
-    base = texture(u_map, (t * 255.0 + 0.5) / 256.0).rgb;
-  }
+  vec3 base = BaseColor(v_scalar);
   vec3 t = normalize(v_tangent);
   vec3 v = ViewDir(v_pos);
-  vec3 l = normalize(vec3(-0.35, 0.45, 1.0));
-  float lt = dot(l, t), vt = dot(v, t);
+  float lt = dot(kKeyLight, t), vt = dot(v, t);
   float diff = sqrt(max(1.0 - lt * lt, 0.0));
   float spec = pow(max(diff * sqrt(max(1.0 - vt * vt, 0.0)) - lt * vt, 0.0), u_material.z);
   float round_profile = sqrt(max(1.0 - v_across * v_across, 0.0));

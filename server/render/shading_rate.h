@@ -1,0 +1,40 @@
+// Where to evaluate the lighting: per pixel, or per vertex with the colour interpolated. Where an
+// object's triangles are about a pixel or two on screen, both give the same image (the lit colour
+// cannot vary visibly inside a triangle that small), and per-vertex lighting is much cheaper on a
+// software rasterizer (no normal varying to set up, a one-line fragment shader).
+#pragma once
+
+#include <cstddef>
+
+#include "Eigen/Core"
+#include "server/render/scene.h"
+
+namespace clearflow::render {
+
+// Glyphs are lit per pixel unless kPerVertex is asked for: their unit shapes are coarse (4-10
+// sides), so the normal turns by 36-90 degrees across one triangle and per-vertex lighting changes
+// the image however small the glyph is (the 28^3 dense-arrow golden: PSNR 28 dB, 7% of the pixels
+// off by > 24/255). Meshes from isosurfaces and stream surfaces are fine: their normals barely turn
+// across one triangle once the triangles are pixel-sized.
+enum class Lighting {
+  kAuto,      // meshes per vertex where their mean projected triangle area is below kVertexLightingMaxPixels
+  kPerPixel,  // always per fragment
+  kPerVertex  // meshes and glyphs per vertex (lines and strain-ellipsoid hatching stay per pixel)
+};
+
+// Mean projected triangle area, in pixels, under which kAuto lights per vertex. 2 px: on the 1 M
+// triangle bench mesh (0.5-1 px per triangle) per-vertex and per-pixel frames differ by < 1/255
+// on > 99% of the pixels (README, "Shading rate").
+inline constexpr double kVertexLightingMaxPixels = 2.0;
+
+// Pixels per world unit at the nearest point of the box [lo, hi] (the largest magnification any of
+// its triangles gets): focal length in pixels / nearest view depth for a perspective projection,
+// viewport height / ortho height for an orthographic one. `proj` is the GL projection matrix
+// (proj(1, 1) = focal / (height / 2) for both kinds); `view` maps world to view space.
+double PixelsPerUnit(const Vec3f& lo, const Vec3f& hi, const Eigen::Matrix4f& view, const Eigen::Matrix4f& proj,
+                     int height);
+
+// The decision: mean world-space triangle area times the squared magnification, against the limit.
+bool UseVertexLighting(Lighting mode, double mean_triangle_area, double pixels_per_unit);
+
+}  // namespace clearflow::render
