@@ -36,6 +36,10 @@ class CurveTracer {
   CurveTracer(const Field& field, const IntegratorParams& params)
       : field_(field), p_(params) {}
 
+  struct StepOut {
+    Vec3 x;
+    Vec3 u;  // velocity at x
+  };
   // Between two steps of one curve: the current vertex, the step proposal and the limits.
   // Trace() is Start, then Plan / Step / Finish until one of them names a termination; the
   // lock-step driver of integral_curves.cc runs the same pieces for several curves at once.
@@ -56,10 +60,13 @@ class CurveTracer {
     double len_per_unit = 1.0;
     bool clipped = false;
     Termination clip = Termination::kNone;
-  };
-  struct StepOut {
-    Vec3 x;
-    Vec3 u;  // velocity at x
+    // Lock-step boundary bisection (FinishLane / BisectPlan / BisectUpdate / BisectEnd): the
+    // probe count so far, -1 when the curve is not bisecting.
+    int bisect_it = -1;
+    double lo = 0.0, hi = 0.0;
+    bool have_best = false;
+    Termination bisect_why = Termination::kNone;
+    StepOut best;
   };
 
   // Integrates from (x0, t0) with direction sign (+1 forward, -1 backward) until a stopping
@@ -100,6 +107,7 @@ class CurveTracer {
     s->time_limit = time_limit;
     s->time_reason = time_reason;
     s->steps = 0;
+    s->bisect_it = -1;
     sink(static_cast<const CurveVertex&>(s->cur));
     s->speed = u.norm();
     if (!(s->speed > p_.terminal_speed) || s->speed == 0.0)
@@ -203,6 +211,49 @@ class CurveTracer {
     return true;
   }
 
+  // Finish for the lock-step driver with RK4: a failed step that must end on the boundary
+  // does not bisect here but puts the curve in bisection mode (returns true; s->bisect_it
+  // >= 0): the driver then runs one probe per round, batched with the other lanes' steps,
+  // via BisectPlan / the lanes' RK4 / BisectUpdate, and BisectEnd emits the last vertex. The
+  // probes are exactly those of Finish, so the curve is bit-identical.
+  template <class Sink>
+  bool FinishLane(State* s, SampleOutcome o, const StepOut& out, Sink& sink,
+                  Termination* why) const {
+    if (o != SampleOutcome::kInside && p_.end_on_boundary && p_.method == Method::kRK4) {
+      s->bisect_why = TerminationFromOutcome(o);
+      s->bisect_it = 0;
+      s->lo = 0.0;
+      s->hi = s->step;
+      s->have_best = false;
+      return true;
+    }
+    return Finish(s, o, out, sink, why);
+  }
+  // The next probe's step in s->step (true), or false when the bracket is small enough.
+  bool BisectPlan(State* s) const {
+    if (s->bisect_it >= 64 || !((s->hi - s->lo) * s->len_per_unit > p_.boundary_tolerance))
+      return false;
+    ++s->bisect_it;
+    s->step = 0.5 * (s->lo + s->hi);
+    return true;
+  }
+  void BisectUpdate(State* s, SampleOutcome o, const StepOut& out) const {
+    if (o == SampleOutcome::kInside) {
+      s->lo = s->step;
+      s->best = out;
+      s->have_best = true;
+    } else {
+      s->hi = s->step;
+    }
+  }
+  // Emits the last inside probe and ends the curve (why = the failed step's reason).
+  template <class Sink>
+  void BisectEnd(State* s, Sink& sink, Termination* why) const {
+    if (s->have_best) Emit(s->cur, s->sign, s->best, s->lo * s->time_per_unit, sink);
+    s->bisect_it = -1;
+    *why = s->bisect_why;
+  }
+
  private:
   static bool Stop(Termination reason, Termination* why) {
     *why = reason;
@@ -239,6 +290,12 @@ class CurveTracer {
   [[gnu::always_inline]] inline void Rk4N(const CurveVertex* const* c, const double* sign,
                                           const double* h, const double* time_per_unit,
                                           StepOut* out, SampleOutcome* o) const {
+    if constexpr (K > 1 && requires(const Vec3* p, const bool* a, Vec3* u, SampleOutcome* so) {
+                    field_.template SampleLanes<K>(p, a, u, so);
+                  }) {
+      Rk4Batched<K>(c, sign, h, time_per_unit, out, o);
+      return;
+    }
     Vec3 k1[K], k2[K], k3[K], u[K];
     double dt[K];
     for (int l = 0; l < K; ++l) {
@@ -262,6 +319,48 @@ class CurveTracer {
       out[l].x = c[l]->position + (h[l] / 6.0) * (k1[l] + 2.0 * (k2[l] + k3[l]) + k4);
       o[l] = field_(out[l].x, c[l]->time + dt[l], &out[l].u);
     }
+  }
+
+  // Rk4N for a field that samples K lanes at once (time-independent: FrozenField): the
+  // same expressions, each stage's K sample points handed over together.
+  template <int K>
+  [[gnu::always_inline]] inline void Rk4Batched(const CurveVertex* const* c, const double* sign,
+                                                const double* h, const double* time_per_unit,
+                                                StepOut* out, SampleOutcome* o) const {
+    (void)time_per_unit;
+    Vec3 k1[K], k2[K], k3[K], u[K], x[K];
+    bool active[K];
+    for (int l = 0; l < K; ++l) {
+      k1[l] = Direction(c[l]->velocity, sign[l]);
+      x[l] = c[l]->position + (0.5 * h[l]) * k1[l];
+      active[l] = true;
+    }
+    field_.template SampleLanes<K>(x, active, u, o);
+    for (int l = 0; l < K; ++l) {
+      active[l] = o[l] == SampleOutcome::kInside;
+      if (!active[l]) continue;
+      k2[l] = Direction(u[l], sign[l]);
+      x[l] = c[l]->position + (0.5 * h[l]) * k2[l];
+    }
+    field_.template SampleLanes<K>(x, active, u, o);
+    for (int l = 0; l < K; ++l) {
+      active[l] = o[l] == SampleOutcome::kInside;
+      if (!active[l]) continue;
+      k3[l] = Direction(u[l], sign[l]);
+      x[l] = c[l]->position + h[l] * k3[l];
+    }
+    field_.template SampleLanes<K>(x, active, u, o);
+    for (int l = 0; l < K; ++l) {
+      active[l] = o[l] == SampleOutcome::kInside;
+      if (!active[l]) continue;
+      const Vec3 k4 = Direction(u[l], sign[l]);
+      out[l].x = c[l]->position + (h[l] / 6.0) * (k1[l] + 2.0 * (k2[l] + k3[l]) + k4);
+      x[l] = out[l].x;
+    }
+    Vec3 un[K];
+    field_.template SampleLanes<K>(x, active, un, o);
+    for (int l = 0; l < K; ++l)
+      if (active[l] && o[l] == SampleOutcome::kInside) out[l].u = un[l];
   }
 
   // One Dormand-Prince step of size h; *err (if given) gets the scaled error norm.
@@ -361,6 +460,18 @@ struct FrozenField {  // a streamline: u(p, t_seed) whatever the integration tim
   double t_frozen;
   [[gnu::always_inline]] SampleOutcome operator()(const Vec3& p, double /*t*/, Vec3* u) const {
     return source.Sample(p, t_frozen, u);
+  }
+  // Lock-step sampling where the source has it (a steady grid: all lanes' cells located and
+  // prefetched, then interpolated); one call per lane otherwise.
+  template <int K>
+  [[gnu::always_inline]] void SampleLanes(const Vec3* p, const bool* active, Vec3* u,
+                                          SampleOutcome* o) const {
+    if constexpr (requires { source.template SampleLanes<K>(p, active, u, o); }) {
+      source.template SampleLanes<K>(p, active, u, o);
+    } else {
+      for (int l = 0; l < K; ++l)
+        if (active[l]) o[l] = source.Sample(p[l], t_frozen, &u[l]);
+    }
   }
 };
 

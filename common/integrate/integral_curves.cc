@@ -106,9 +106,11 @@ struct SeedJob {
 };
 
 // Curves traced side by side on one thread: RK4 stages of independent curves interleave
-// (see CurveTracer::Rk4Lanes). On the 128^3 ABC bench 8 lanes trace ~1.5x faster than 1
-// (4: ~1.35x, 6 ~ 8).
-inline constexpr int kLanes = 8;
+// (see CurveTracer::Rk4Lanes), each stage's cells of all lanes are prefetched before the
+// first is interpolated, and curves that left the domain bisect towards the boundary one
+// probe per round among the others. On the 128^3 ABC bench (1 thread, load ~7): 8 lanes
+// without the prefetch 0.21 CPU-s, with it 0.14, 16 lanes 0.13.
+inline constexpr int kLanes = 16;
 // Seeds a thread claims at a time from the shared counter (dynamic scheduling).
 inline constexpr int64_t kSeedChunk = 16;
 // Lock-step rounds (each one step of up to kLanes curves) between cancellation polls besides
@@ -237,6 +239,17 @@ void TraceSeedsOnThread(const Field& field, const CurveParams& p, std::span<cons
     for (Lane& l : lanes) {
       while (l.curve >= 0) {
         Termination why = Termination::kNone;
+        if (l.st.bisect_it >= 0) {  // closing in on the boundary: one probe per round
+          if (tracer.BisectPlan(&l.st)) {
+            ready[nr] = &l.st;
+            ready_lane[nr++] = &l;
+            break;
+          }
+          LaneSink sink{&l};
+          tracer.BisectEnd(&l.st, sink, &why);
+          if (!end_half(l, why)) refill(l);
+          continue;
+        }
         if (tracer.Plan(&l.st, &why)) {
           ready[nr] = &l.st;
           ready_lane[nr++] = &l;
@@ -251,16 +264,22 @@ void TraceSeedsOnThread(const Field& field, const CurveParams& p, std::span<cons
     }
     typename Tracer::StepOut out[kLanes];
     SampleOutcome o[kLanes];
-    if (rk4 && nr == kLanes) {
+    if (rk4 && nr > 1) {
+      // Idle lanes (the last seeds) repeat lane 0's step into slots nobody reads.
+      for (int j = nr; j < kLanes; ++j) ready[j] = ready[0];
       tracer.template Rk4Lanes<kLanes>(ready, out, o);
     } else {
       for (int j = 0; j < nr; ++j) o[j] = tracer.Step(ready[j], &out[j]);
     }
     for (int j = 0; j < nr; ++j) {
       Lane& l = *ready_lane[j];
+      if (l.st.bisect_it >= 0) {
+        tracer.BisectUpdate(&l.st, o[j], out[j]);
+        continue;
+      }
       LaneSink sink{&l};
       Termination why = Termination::kNone;
-      if (!tracer.Finish(&l.st, o[j], out[j], sink, &why) && !end_half(l, why)) refill(l);
+      if (!tracer.FinishLane(&l.st, o[j], out[j], sink, &why) && !end_half(l, why)) refill(l);
     }
   }
 }

@@ -59,7 +59,23 @@ class GridVectorSampler {
     stride_[2] = 3 * dims_[0] * dims_[1];
   }
 
+  // A located sample: the cell's first corner, the strides to the upper corners (0 on a
+  // flat axis) and the fractional coordinates.
+  struct Cell {
+    const float* c0;
+    int64_t sx, sy, sz;
+    double fx, fy, fz;
+  };
+
   [[gnu::always_inline]] inline SampleOutcome Sample(const Vec3& p, Vec3* out) const {
+    Cell cell;
+    const SampleOutcome o = Locate(p, &cell);
+    if (o != SampleOutcome::kInside) return o;
+    return Interpolate(cell, out);
+  }
+
+  // The cell of p (kInside) or why there is none: outside the grid, or a masked corner.
+  [[gnu::always_inline]] inline SampleOutcome Locate(const Vec3& p, Cell* cell) const {
     int64_t base = 0;
     int64_t step[3];
     double f[3];
@@ -85,8 +101,25 @@ class GridVectorSampler {
             valid_[b + vx + vz] & valid_[b + vy + vz] & valid_[b + vx + vy + vz]))
         return SampleOutcome::kInvalidRegion;
     }
-    const float* c0 = values_ + base;
-    const double fx = f[0], fy = f[1], fz = f[2];
+    *cell = Cell{values_ + base, sx, sy, sz, f[0], f[1], f[2]};
+    return SampleOutcome::kInside;
+  }
+
+  // Asks for the cache lines of the cell's 8 corners (each x pair is 24 contiguous bytes,
+  // which may straddle a line): a lock-step caller locates all its lanes first, prefetches,
+  // then interpolates, so the lanes' cache misses overlap instead of queueing.
+  [[gnu::always_inline]] static inline void Prefetch(const Cell& c) {
+    for (const float* row : {c.c0, c.c0 + c.sy, c.c0 + c.sz, c.c0 + c.sy + c.sz}) {
+      __builtin_prefetch(row);
+      __builtin_prefetch(row + c.sx + 2);
+    }
+  }
+
+  // Trilinear interpolation in a located cell; kInvalidRegion for non-finite values.
+  [[gnu::always_inline]] static inline SampleOutcome Interpolate(const Cell& cell, Vec3* out) {
+    const float* c0 = cell.c0;
+    const int64_t sx = cell.sx, sy = cell.sy, sz = cell.sz;
+    const double fx = cell.fx, fy = cell.fy, fz = cell.fz;
     double r[3];
     for (int c = 0; c < 3; ++c) {
       // Interpolate along x, then y, then z (same weights as the 8-term form).
@@ -102,6 +135,21 @@ class GridVectorSampler {
     if (!std::isfinite(r[0] + r[1] + r[2])) return SampleOutcome::kInvalidRegion;
     *out = Vec3(r[0], r[1], r[2]);
     return SampleOutcome::kInside;
+  }
+
+  // K samples at once (lanes with active[l] false are skipped, their o[l] untouched): all
+  // located and prefetched before the first interpolation. Same results as K Sample calls.
+  template <int K>
+  [[gnu::always_inline]] inline void SampleLanes(const Vec3* p, const bool* active, Vec3* out,
+                                                 SampleOutcome* o) const {
+    Cell cells[K];
+    for (int l = 0; l < K; ++l) {
+      if (!active[l]) continue;
+      o[l] = Locate(p[l], &cells[l]);
+      if (o[l] == SampleOutcome::kInside) Prefetch(cells[l]);
+    }
+    for (int l = 0; l < K; ++l)
+      if (active[l] && o[l] == SampleOutcome::kInside) o[l] = Interpolate(cells[l], &out[l]);
   }
 
  private:
@@ -128,6 +176,12 @@ class SteadyVelocitySource final : public VelocitySource {
     return sampler_.Sample(p, v);
   }
   SampleOutcome SampleSteady(const Vec3& p, Vec3* v) const { return sampler_.Sample(p, v); }
+  // Lock-step sampling of K points (see GridVectorSampler::SampleLanes); t is ignored.
+  template <int K>
+  [[gnu::always_inline]] void SampleLanes(const Vec3* p, const bool* active, Vec3* v,
+                                          SampleOutcome* o) const {
+    sampler_.SampleLanes<K>(p, active, v, o);
+  }
   const field::UniformGrid& Grid() const override { return snapshot_->grid; }
   const std::vector<uint8_t>& ValidMask() const override { return snapshot_->valid; }
   double StartTime() const override { return -HUGE_VAL; }
