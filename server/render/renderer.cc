@@ -66,9 +66,11 @@ absl::Status CheckFbo(GLuint fbo, const char* what) {
 struct Renderer::Impl {
   std::unique_ptr<EglContext> context;
   int max_side = 0, max_samples = 0;
-  // [0] lit per pixel, [1] lit per vertex (shading_rate.h).
-  std::array<GLuint, 2> mesh_prog{}, glyph_prog{};
-  GLuint hatch_prog = 0, line_prog = 0, bg_prog = 0, composite_prog = 0, edge_prog = 0;
+  std::array<GLuint, 2> mesh_prog{};  // [0] lit per pixel, [1] lit per vertex (shading_rate.h)
+  GLuint glyph_prog = 0;              // box plots (parts placed from the params)
+  GLuint rigid_prog = 0;              // arrows, vorticity glyphs: scaled unit shapes
+  GLuint hatch_prog = 0;              // strain ellipsoids (rigid + compression rings)
+  GLuint line_prog = 0, bg_prog = 0, composite_prog = 0, edge_prog = 0;
   GLuint empty_vao = 0;
   std::array<GlyphUnit, kNumGlyphUnits> units{};
   std::map<MapKey, GLuint> map_textures;
@@ -86,7 +88,7 @@ struct Renderer::Impl {
       glDeleteBuffers(1, &u.vbo);
       glDeleteBuffers(1, &u.ibo);
     }
-    for (GLuint p : {mesh_prog[0], mesh_prog[1], glyph_prog[0], glyph_prog[1], hatch_prog, line_prog, bg_prog,
+    for (GLuint p : {mesh_prog[0], mesh_prog[1], glyph_prog, rigid_prog, hatch_prog, line_prog, bg_prog,
                      composite_prog, edge_prog}) {
       glDeleteProgram(p);
     }
@@ -95,26 +97,29 @@ struct Renderer::Impl {
 
   absl::Status Init() {
     // "#version" + defines + the shared lighting snippet + the stage (shaders.h).
-    auto source = [](const char* body, int vertex_lit, int hatch, bool fragment) {
-      std::string s = absl::StrFormat("%s#define VERTEX_LIT %d\n#define HATCH %d\n", shaders::kVersion, vertex_lit, hatch);
+    auto source = [](const char* body, int vertex_lit, int rigid, int hatch, bool fragment) {
+      std::string s = absl::StrFormat("%s#define VERTEX_LIT %d\n#define RIGID %d\n#define HATCH %d\n",
+                                      shaders::kVersion, vertex_lit, rigid, hatch);
       s += shaders::kShading;
       if (fragment) s += shaders::kFragmentCommon;
       return s + body;
     };
     for (int lit = 0; lit < 2; ++lit) {
       ASSIGN_OR_RETURN(mesh_prog[static_cast<size_t>(lit)],
-                       LinkProgram(lit ? "mesh (vertex lit)" : "mesh", source(shaders::kMeshVertex, lit, 0, false), "",
-                                   source(shaders::kMeshFragment, lit, 0, true)));
-      ASSIGN_OR_RETURN(glyph_prog[static_cast<size_t>(lit)],
-                       LinkProgram(lit ? "glyph (vertex lit)" : "glyph", source(shaders::kGlyphVertex, lit, 0, false),
-                                   "", source(shaders::kGlyphFragment, lit, 0, true)));
+                       LinkProgram(lit ? "mesh (vertex lit)" : "mesh", source(shaders::kMeshVertex, lit, 0, 0, false),
+                                   "", source(shaders::kMeshFragment, lit, 0, 0, true)));
     }
-    // Strain ellipsoids: HATCH adds the varyings of the compression rings, always lit per pixel.
-    ASSIGN_OR_RETURN(hatch_prog, LinkProgram("glyph (hatched)", source(shaders::kGlyphVertex, 0, 1, false), "",
-                                             source(shaders::kGlyphFragment, 0, 1, true)));
-    ASSIGN_OR_RETURN(line_prog, LinkProgram("lit line", source(shaders::kLineVertex, 0, 0, false),
+    auto glyph = [&](const char* label, int rigid, int hatch) {
+      return LinkProgram(label, source(shaders::kGlyphVertex, 0, rigid, hatch, false), "",
+                         source(shaders::kGlyphFragment, 0, rigid, hatch, true));
+    };
+    ASSIGN_OR_RETURN(glyph_prog, glyph("glyph (box plot)", 0, 0));
+    ASSIGN_OR_RETURN(rigid_prog, glyph("glyph", 1, 0));
+    // Strain ellipsoids: HATCH adds the varyings of the compression rings only where they are used.
+    ASSIGN_OR_RETURN(hatch_prog, glyph("glyph (hatched)", 1, 1));
+    ASSIGN_OR_RETURN(line_prog, LinkProgram("lit line", source(shaders::kLineVertex, 0, 0, 0, false),
                                             std::string(shaders::kVersion) + shaders::kLineGeometry,
-                                            source(shaders::kLineFragment, 0, 0, true)));
+                                            source(shaders::kLineFragment, 0, 0, 0, true)));
     ASSIGN_OR_RETURN(bg_prog, LinkProgram("background", shaders::kFullscreenVertex, "", shaders::kBackgroundFragment));
     ASSIGN_OR_RETURN(composite_prog,
                      LinkProgram("oit composite", shaders::kFullscreenVertex, "", shaders::kCompositeFragment));
@@ -208,7 +213,8 @@ struct Renderer::Impl {
     SetUniform(prog, "u_depth_range", depth_range);
     SetUniform(prog, "u_material", Eigen::Vector3f(s.ambient, s.specular, s.shininess));
     SetUniform(prog, "u_oit", oit);
-    SetUniform(prog, "u_inv_proj", Eigen::Matrix4f(proj.inverse()));
+    SetUniform(prog, "u_ndc_to_view", Eigen::Vector2f(1.0f / proj(0, 0), 1.0f / proj(1, 1)));
+    SetUniform(prog, "u_depth_coeffs", Eigen::Vector2f(proj(2, 2), proj(2, 3)));
     SetUniform(prog, "u_viewport", Eigen::Vector2f(static_cast<float>(targets.width), static_cast<float>(targets.height)));
   }
 
@@ -222,7 +228,7 @@ struct Renderer::Impl {
   }
 
   // Draws the opaque (transparent_pass = false) or transparent items. `vertex_lit` holds the
-  // shading-rate choice per mesh, then per glyph set.
+  // shading-rate choice per mesh.
   void DrawItems(const PreparedSceneImpl& scene, bool transparent_pass, const Eigen::Matrix4f& view,
                  const Eigen::Matrix4f& proj, const Camera& cam, const Eigen::Vector2f& range,
                  const RenderSettings& s, const std::vector<bool>& vertex_lit) {
@@ -255,15 +261,19 @@ struct Renderer::Impl {
     }
     if (!scene.glyphs.empty()) {
       const size_t b = transparent_pass ? 1 : 0;
-      for (const GLuint prog : {glyph_prog[0], glyph_prog[1], hatch_prog}) {
-        glUseProgram(prog);
-        SetCommon(prog, view, proj, cam, range, s, oit);
+      for (const GLuint prog : {rigid_prog, glyph_prog, hatch_prog}) {
+        bool used = false;
         for (size_t i = 0; i < scene.glyphs.size(); ++i) {
           const GlyphDraw& g = scene.glyphs[i];
           const GLuint wanted = g.kind == GlyphKind::kStrainEllipsoid ? hatch_prog
-                                : vertex_lit[scene.meshes.size() + i] ? glyph_prog[1]
-                                                                       : glyph_prog[0];
+                                : g.kind == GlyphKind::kBoxPlot       ? glyph_prog
+                                                                      : rigid_prog;
           if (g.count[b] == 0 || wanted != prog) continue;
+          if (!used) {
+            glUseProgram(prog);
+            SetCommon(prog, view, proj, cam, range, s, oit);
+            used = true;
+          }
           SetUniform(prog, "u_opacity", transparent_pass ? g.opacity : 1.0f);
           // Glyphs are closed, outward-wound shapes: culling back faces halves triangle setup.
           if (g.cull) glEnable(GL_CULL_FACE); else glDisable(GL_CULL_FACE);
@@ -417,7 +427,6 @@ absl::StatusOr<Frame> Renderer::Render(const PreparedScene& base, const Camera& 
     const Extent& e = m.extent;
     vertex_lit.push_back(UseVertexLighting(s.lighting, e.mean_triangle_area, PixelsPerUnit(e.lo, e.hi, view, proj, h)));
   }
-  for (size_t i = 0; i < scene.glyphs.size(); ++i) vertex_lit.push_back(s.lighting == Lighting::kPerVertex);
   im.DrawItems(scene, false, view, proj, cam, range, s, vertex_lit);
   if (samples > 1) {
     glBlitNamedFramebuffer(t.ms_fbo, t.fbo, 0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);

@@ -5,9 +5,10 @@
 // Programs are assembled as "#version 450 core" + defines + snippets + body (renderer.cc):
 // kShading (lighting + colour map, used by vertex and fragment stages alike, so per-vertex and
 // per-pixel lighting are the same formula), kFragmentCommon (OIT output), then the stage body.
-// Mesh and glyph programs come in two variants: VERTEX_LIT 0 lights every fragment, VERTEX_LIT 1
-// lights the vertices and interpolates the colour. The renderer picks the latter only where the
-// triangles are about a pixel or smaller on screen (shading_rate.h), where both give the same image.
+// Mesh programs come in two variants: VERTEX_LIT 0 lights every fragment, VERTEX_LIT 1 lights the
+// vertices and interpolates the colour. The renderer picks the latter only where the triangles are
+// about a pixel or smaller on screen (shading_rate.h), where both give the same image. Glyph
+// programs: RIGID 1 (arrows, vorticity rings, strain ellipsoids) skips the box-plot part placement.
 #pragma once
 
 namespace clearflow::render::shaders {
@@ -36,11 +37,11 @@ vec3 BaseColor(float scalar) {
   return textureLod(u_map, (t * 255.0 + 0.5) / 256.0, 0.0).rgb;
 }
 
-// Two-sided Blinn-Phong: the normal is turned towards the viewer, which lights the back side of a
-// surface like its front and also fixes interpolated normals that face away at silhouettes.
-vec3 Shade(vec3 base, vec3 normal, vec3 pos) {
+// Two-sided Blinn-Phong with unit view direction v (towards the eye): the normal is turned towards
+// the viewer, which lights the back side of a surface like its front and also fixes interpolated
+// normals that face away at silhouettes.
+vec3 Shade(vec3 base, vec3 normal, vec3 v) {
   vec3 n = normalize(normal);
-  vec3 v = ViewDir(pos);
   if (dot(n, v) < 0.0) n = -n;
   float kd = max(dot(n, kKeyLight), 0.0);
   float kf = max(dot(n, kFillLight), 0.0);
@@ -54,17 +55,24 @@ vec3 Shade(vec3 base, vec3 normal, vec3 pos) {
 inline constexpr const char* kFragmentCommon = R"(
 uniform int u_oit;
 uniform vec2 u_depth_range;   // near, far (view-space distances)
-uniform mat4 u_inv_proj;
 uniform vec2 u_viewport;
+uniform vec2 u_ndc_to_view;   // (1 / P00, 1 / P11) of the projection P
+uniform vec2 u_depth_coeffs;  // (P22, P23)
 layout(location = 0) out vec4 o_color;
 layout(location = 1) out vec4 o_reveal;
 
-// View-space position of this fragment from its window coordinates: cheaper than interpolating a
-// position varying (a software rasterizer sets up every varying per triangle).
-vec3 ViewPos() {
-  vec4 ndc = vec4(gl_FragCoord.xy / u_viewport * 2.0 - 1.0, gl_FragCoord.z * 2.0 - 1.0, 1.0);
-  vec4 p = u_inv_proj * ndc;
-  return p.xyz / p.w;
+// View direction and depth of this fragment from its window coordinates, with no position varying
+// (a software rasterizer sets up every varying per triangle) and no matrix product. Perspective:
+// the view-space point is -z (ndc.x / P00, ndc.y / P11, -1), so the direction to the eye does not
+// depend on the depth; z = -P23 / (ndc.z + P22). Orthographic: z = (ndc.z - P23) / P22.
+vec3 FragViewDir() {
+  if (u_ortho != 0) return vec3(0, 0, 1);
+  vec2 ndc = gl_FragCoord.xy / u_viewport * 2.0 - 1.0;
+  return normalize(vec3(-ndc * u_ndc_to_view, 1.0));
+}
+float FragViewZ() {
+  float zn = gl_FragCoord.z * 2.0 - 1.0;
+  return u_ortho != 0 ? (zn - u_depth_coeffs.y) / u_depth_coeffs.x : -u_depth_coeffs.y / (zn + u_depth_coeffs.x);
 }
 
 void Emit(vec3 rgb, float alpha, float view_z) {
@@ -80,8 +88,7 @@ void Emit(vec3 rgb, float alpha, float view_z) {
   o_reveal = vec4(alpha);
 }
 
-// Opaque frames need no depth: skip the reconstruction there.
-void EmitLit(vec3 rgb, float alpha) { Emit(rgb, alpha, u_oit != 0 ? ViewPos().z : 0.0); }
+void Emit(vec3 rgb, float alpha) { Emit(rgb, alpha, FragViewZ()); }
 )";
 
 inline constexpr const char* kMeshVertex = R"(
@@ -99,7 +106,7 @@ out float v_scalar;
 void main() {
   vec4 p = u_view * vec4(a_pos, 1.0);
 #if VERTEX_LIT
-  v_rgb = Shade(BaseColor(a_scalar), mat3(u_view) * a_normal, p.xyz);
+  v_rgb = Shade(BaseColor(a_scalar), mat3(u_view) * a_normal, ViewDir(p.xyz));
 #else
   v_normal = mat3(u_view) * a_normal;
   v_scalar = a_scalar;
@@ -118,10 +125,9 @@ in float v_scalar;
 uniform float u_opacity;
 void main() {
 #if VERTEX_LIT
-  EmitLit(v_rgb, u_opacity * u_color.a);
+  Emit(v_rgb, u_opacity * u_color.a);
 #else
-  vec3 pos = ViewPos();
-  Emit(Shade(BaseColor(v_scalar), v_normal, pos), u_opacity * u_color.a, pos.z);
+  Emit(Shade(BaseColor(v_scalar), v_normal, FragViewDir()), u_opacity * u_color.a);
 #endif
 }
 )";
@@ -139,21 +145,20 @@ layout(location = 8) in vec4 i_color;
 layout(location = 9) in vec4 i_params;
 uniform mat4 u_view;
 uniform mat4 u_proj;
-#if VERTEX_LIT
-out vec3 v_rgb;
-flat out float v_alpha;
-#else
 out vec3 v_normal;
 flat out vec4 v_color;  // tint applied; constant per triangle (one part), so flat: no interpolation setup
-#endif
 #if HATCH
 out vec3 v_local;
 flat out vec4 v_params;
 #endif
 vec3 SafeScale(vec3 s) { return sign(s + 1e-30) * max(abs(s), vec3(1e-6)); }
 void main() {
-  int part = int(a_part_tint.x + 0.5);
   vec3 s = SafeScale(i_scale);
+#if RIGID                     // plain anisotropic scale
+  vec3 p = a_pos * s;
+  vec3 ns = 1.0 / s;
+#else
+  int part = int(a_part_tint.x + 0.5);
   vec3 p = a_pos;
   vec3 ns;
   if (part == 0) {            // rigid: plain anisotropic scale
@@ -173,18 +178,12 @@ void main() {
       if (part == 3) p.z += i_params.y;
     }
   }
+#endif
   mat3 r = mat3(i_rot0, i_rot1, i_rot2);
   vec3 world = r * p + i_pos;
   vec4 pv = u_view * vec4(world, 1.0);
-  vec3 normal = mat3(u_view) * (r * (a_normal * ns));
-  vec3 tinted = mix(vec3(0.06), i_color.rgb, a_part_tint.y);
-#if VERTEX_LIT
-  v_rgb = Shade(tinted, normal, pv.xyz);
-  v_alpha = i_color.a;
-#else
-  v_normal = normal;
-  v_color = vec4(tinted, i_color.a);
-#endif
+  v_normal = mat3(u_view) * (r * (a_normal * ns));
+  v_color = vec4(mix(vec3(0.06), i_color.rgb, a_part_tint.y), i_color.a);
 #if HATCH
   v_local = a_pos;
   v_params = i_params;
@@ -194,22 +193,14 @@ void main() {
 )";
 
 inline constexpr const char* kGlyphFragment = R"(
-#if VERTEX_LIT
-in vec3 v_rgb;
-flat in float v_alpha;
-#else
 in vec3 v_normal;
 flat in vec4 v_color;
-#endif
 #if HATCH
 in vec3 v_local;
 flat in vec4 v_params;
 #endif
 uniform float u_opacity;
 void main() {
-#if VERTEX_LIT
-  EmitLit(v_rgb, v_alpha * u_opacity);
-#else
   vec3 base = v_color.rgb;
 #if HATCH  // strain ellipsoids: rings around compressive axes (a variant: fewer varyings otherwise)
   {
@@ -221,9 +212,7 @@ void main() {
     }
   }
 #endif
-  vec3 pos = ViewPos();
-  Emit(Shade(base, v_normal, pos), v_color.a * u_opacity, pos.z);
-#endif
+  Emit(Shade(base, v_normal, FragViewDir()), v_color.a * u_opacity);
 }
 )";
 

@@ -11,15 +11,15 @@
 
 namespace clearflow::render {
 
-// Glyphs are lit per pixel unless kPerVertex is asked for: their unit shapes are coarse (4-10
-// sides), so the normal turns by 36-90 degrees across one triangle and per-vertex lighting changes
-// the image however small the glyph is (the 28^3 dense-arrow golden: PSNR 28 dB, 7% of the pixels
-// off by > 24/255). Meshes from isosurfaces and stream surfaces are fine: their normals barely turn
-// across one triangle once the triangles are pixel-sized.
+// Applies to meshes (surfaces, tubes). Glyphs and lines are always lit per pixel: glyph unit
+// shapes are coarse (4-10 sides), so the normal turns by 36-90 degrees across one triangle and
+// per-vertex lighting changes the image however small the glyph is (tried on the 28^3 dense-arrow
+// golden: PSNR 28 dB, 7% of the pixels off by > 24/255; 100k bench arrows: 26 dB). Isosurfaces and
+// stream surfaces are fine: their normals barely turn across a pixel-sized triangle.
 enum class Lighting {
-  kAuto,      // meshes per vertex where their mean projected triangle area is below kVertexLightingMaxPixels
+  kAuto,      // per vertex where the mean projected triangle area is below kVertexLightingMaxPixels
   kPerPixel,  // always per fragment
-  kPerVertex  // meshes and glyphs per vertex (lines and strain-ellipsoid hatching stay per pixel)
+  kPerVertex  // always per vertex
 };
 
 // Mean projected triangle area, in pixels, under which kAuto lights per vertex. 2 px: on the 1 M
