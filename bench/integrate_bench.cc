@@ -7,11 +7,15 @@
 //    min angle and edge-length spread.
 // Prints one "key value" line per figure; bench/run_integrate_vs_vtk.sh parses them.
 // Usage: integrate_bench [--repeats N] [--vtk-mode] [--keep-heap] [--long] [--direct-only]
+//                        [--surface-only] [--write-surface PATH]
 //   --long       also the anchors' long lines: ABC on [0, 6pi]^3 (382^3), seeds shifted by 2pi
 //   --vtk-mode   curves end at the last full step (VTK) instead of on the boundary
 //   --keep-heap  mallopt: no heap trimming / mmap for big blocks, as a long-running server
 //                that reuses its memory would see; by default every repeat pays the page
 //                faults of fresh memory (~30% of the single-thread time here)
+//   --surface-only   only the stream surface (skip the streamlines)
+//   --write-surface  write the 1-thread stream surface to PATH (.vtp), for
+//                    bench/stream_surface_quality.py
 #include <malloc.h>
 #include <omp.h>
 
@@ -25,6 +29,7 @@
 #include <vector>
 
 #include "common/field/snapshot.h"
+#include "common/io/vtp_writer.h"
 #include "common/integrate/integral_curves.h"
 #ifndef CLEARFLOW_BENCH_NO_SURFACE
 #include "common/surface/mesh_quality.h"
@@ -109,11 +114,15 @@ int main(int argc, char** argv) {
   bool vtk_mode = false;
   bool direct_only = false;  // profiling: only the direct PolyData route, one thread
   bool long_lines = false;
+  bool surface_only = false;
+  const char* write_surface = nullptr;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) repeats = std::atoi(argv[++i]);
     if (!std::strcmp(argv[i], "--vtk-mode")) vtk_mode = true;
     if (!std::strcmp(argv[i], "--direct-only")) direct_only = true;
     if (!std::strcmp(argv[i], "--long")) long_lines = true;
+    if (!std::strcmp(argv[i], "--surface-only")) surface_only = true;
+    if (!std::strcmp(argv[i], "--write-surface") && i + 1 < argc) write_surface = argv[++i];
     if (!std::strcmp(argv[i], "--keep-heap")) {
       mallopt(M_TRIM_THRESHOLD, 1 << 30);
       mallopt(M_MMAP_THRESHOLD, 1 << 30);
@@ -143,6 +152,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   for (int threads : {1, 2}) {
+    if (surface_only) break;
     p.num_threads = threads;
     int64_t points = 0, lines = 0;
     const double trace_s = Median(repeats, [&] {
@@ -177,7 +187,7 @@ int main(int argc, char** argv) {
     std::printf("streamlines_rk4_x%d_points_per_s %.4g\n", threads,
                 double(direct_points) / direct_s);
   }
-  if (long_lines) {
+  if (long_lines && !surface_only) {
     // The anchors' "long lines": ABC on [0, 6pi]^3 (382^3, 669 MB), seeds shifted by 2pi;
     // lines run up to the 20-unit limit. Direct PolyData route.
     auto big = AbcField(3);
@@ -207,14 +217,16 @@ int main(int argc, char** argv) {
   p.integrator.abs_tolerance = 1e-6;
   p.integrator.rel_tolerance = 1e-6;
   p.num_threads = 1;
-  int64_t points45 = 0;
-  const double rk45_s = Median(repeats, [&] {
-    auto set = integrate::TraceStreamlines(*src, seeds, p);
-    points45 = integrate::ToPolyData(*set, 1).NumPoints();
-  });
-  std::printf("streamlines_rk45_x1_points %lld\n", (long long)points45);
-  std::printf("streamlines_rk45_x1_total_s %.4f\n", rk45_s);
-  std::printf("streamlines_rk45_x1_total_cpu_s %.4f\n", g_last_cpu_s);
+  if (!surface_only) {
+    int64_t points45 = 0;
+    const double rk45_s = Median(repeats, [&] {
+      auto set = integrate::TraceStreamlines(*src, seeds, p);
+      points45 = integrate::ToPolyData(*set, 1).NumPoints();
+    });
+    std::printf("streamlines_rk45_x1_points %lld\n", (long long)points45);
+    std::printf("streamlines_rk45_x1_total_s %.4f\n", rk45_s);
+    std::printf("streamlines_rk45_x1_total_cpu_s %.4f\n", g_last_cpu_s);
+  }
 
 #ifndef CLEARFLOW_BENCH_NO_SURFACE
   namespace surface = clearflow::surface;
@@ -252,6 +264,12 @@ int main(int argc, char** argv) {
     std::printf("streamsurface_max_edge_over_target %.3f\n", q.max_edge_over_target);
     std::printf("streamsurface_edge_p05_p95_over_target %.3f %.3f\n", q.edge_p05_over_target,
                 q.edge_p95_over_target);
+    if (write_surface != nullptr && threads == 1) {
+      if (absl::Status w = clearflow::io::WriteVtp(s->mesh, write_surface); !w.ok()) {
+        std::fprintf(stderr, "%s\n", w.ToString().c_str());
+        return 1;
+      }
+    }
   }
 #endif
   return 0;

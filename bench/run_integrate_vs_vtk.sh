@@ -4,7 +4,7 @@
 # go on the same machine, and the ratios. The ParaView (pv511) half of the anchors is skipped.
 #
 # Usage: bench/run_integrate_vs_vtk.sh [BUILD_DIR]   (default: build; the binary is
-#        BUILD_DIR/bench/integrate_bench, or set INTEGRATE_BENCH=/path/to/integrate_bench)
+#        BUILD_DIR/bin/integrate_bench, or set INTEGRATE_BENCH=/path/to/integrate_bench)
 # Env:   REPEATS (default 5), VTKBENCH_DIR (scratch, default /tmp/vtkbench-integrate),
 #        BEFORE_BENCH=/path/to/an/older/integrate_bench: run it too, for a before/after table,
 #        VTK_LONG=1: rerun VTK's long lines (bench_streamtracer.py --big: writes a 669 MB field
@@ -14,7 +14,8 @@
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${1:-$ROOT/build}"
-BENCH="${INTEGRATE_BENCH:-$BUILD/bench/integrate_bench}"
+BENCH="${INTEGRATE_BENCH:-$BUILD/bin/integrate_bench}"
+[[ -x "$BENCH" || -n "${INTEGRATE_BENCH:-}" ]] || BENCH="$BUILD/bench/integrate_bench"
 REPEATS="${REPEATS:-5}"
 ANCHORS="$ROOT/../shared/anchors/vtk"
 export VTKBENCH_DIR="${VTKBENCH_DIR:-/tmp/vtkbench-integrate}"

@@ -162,8 +162,15 @@ class FrontAdvancer {
         },
         limit, reason);
     const Termination reached = by_length ? Termination::kMaxLength : Termination::kNone;
-    pt->moved = n >= 2;
     pt->alive = why == reached && n >= 2;
+    // A particle that dies (leaves the domain, meets an invalid region) within a sliver's
+    // reach of its front vertex ends there: a vertex that close would make an edge of
+    // ~1e-3 x max_edge_length and a needle triangle with its neighbours (the 0.5-degree
+    // minimum angle of the ABC bench surface came from those). The surface then stops less
+    // than coarsen_ratio x max_edge_length short of the boundary instead of on it.
+    const double min_move = p_.coarsen_ratio * p_.max_edge_length;
+    pt->moved =
+        n >= 2 && (pt->alive || (last.position - pt->x).squaredNorm() >= min_move * min_move);
     pt->x_new = last.position;
     pt->u_new = last.velocity;
     // On a time front every particle gets the front's time exactly.

@@ -225,6 +225,33 @@ TEST(StreamSurface, TearsAtInvalidRegionsAndEndsOnTheBoundary) {
   ExpectWellFormed(s->mesh, 5.0f, /*check_boundary=*/false);
 }
 
+// A slanted seed line in uniform flow: particles leave the domain (x = 2) after every
+// possible fraction of a front step. A particle that dies within coarsen_ratio x
+// max_edge_length of its front vertex adds no vertex there (it would form a needle with its
+// neighbours), so no edge is shorter than that and no triangle is a sliver; the surface
+// still ends within that distance of the boundary.
+TEST(StreamSurface, NoNeedlesWhereTheSurfaceLeavesTheDomain) {
+  auto f = testing::SampleField({17, 17, 3}, {0, 0, -0.125}, {0.125, 0.125, 0.125},
+                                [](const Vec3&) { return Vec3(1, 0, 0); });
+  StreamSurfaceParams p;
+  p.integrator.step_size = 0.01;
+  p.front_step_time = 0.05;
+  p.max_time = 5.0;
+  p.max_edge_length = 0.05;
+  absl::StatusOr<IntegralSurface> s =
+      StreamSurface(Steady(f), Line({0.2, 0.3, 0}, {0.537, 1.7, 0}, 30), p);
+  ASSERT_TRUE(s.ok()) << s.status();
+  EXPECT_EQ(s->end, SurfaceEnd::kAllTerminated);
+  const MeshQuality q = ComputeQuality(s->mesh, p.max_edge_length);
+  EXPECT_GT(q.min_angle_deg, 10.0);
+  EXPECT_EQ(q.degenerate, 0);
+  double max_x = 0;
+  for (const auto& pt : s->mesh.points) max_x = std::max(max_x, double(pt.x()));
+  EXPECT_GT(max_x, 2.0 - p.coarsen_ratio * p.max_edge_length);
+  EXPECT_LE(max_x, 2.0 + 1e-6);
+  ExpectWellFormed(s->mesh, 5.0f, /*check_boundary=*/false);
+}
+
 TEST(StreamSurface, ThreadCountDoesNotChangeTheMesh) {
   const SteadyVelocitySource src = Steady(testing::AbcField(48));
   StreamSurfaceParams p;
