@@ -127,6 +127,31 @@ void Zip(const std::vector<int64_t>& L, const std::vector<int64_t>& R, MeshBuild
   }
 }
 
+// Where a particle inserted at q_mid = (q_i + q_i+1) / 2 starts on the previous front. The
+// front is the flow map x(q) sampled at the particles' q (the x members); a Lagrange
+// polynomial in q through up to four particles of the segment (i - 1 .. i + 2) estimates
+// x(q_mid) to O(dq^4), where the chord midpoint cuts the front's corners by |x''| dq^2 / 8 and
+// the surface keeps that error for good (curvature-aware insertion, after Garth et al.
+// 2004). Neighbours whose q spacing differs from this interval's by more than 4x are left
+// out, so that uneven spacing cannot make the polynomial overshoot.
+Vec3 InsertionPoint(const std::vector<Particle>& w, size_t i) {
+  const double q_mid = 0.5 * (w[i].q + w[i + 1].q);
+  const double dq = w[i + 1].q - w[i].q;
+  const auto similar = [dq](double gap) { return gap >= 0.25 * dq && gap <= 4.0 * dq; };
+  size_t lo = i, hi = i + 1;
+  if (i > 0 && !w[i].segment_start && similar(w[i].q - w[i - 1].q)) lo = i - 1;
+  if (i + 2 < w.size() && !w[i + 2].segment_start && similar(w[i + 2].q - w[i + 1].q))
+    hi = i + 2;
+  Vec3 x = Vec3::Zero();
+  for (size_t k = lo; k <= hi; ++k) {
+    double weight = 1.0;
+    for (size_t j = lo; j <= hi; ++j)
+      if (j != k) weight *= (q_mid - w[j].q) / (w[k].q - w[j].q);
+    x += weight * w[k].x;
+  }
+  return x;
+}
+
 template <class Field>
 class FrontAdvancer {
  public:
@@ -252,7 +277,7 @@ IntegralSurface Build(const Field& field, const SeedingCurve& curve, const Strea
 #pragma omp parallel for schedule(dynamic, 8) num_threads(threads) if (n >= kMinParallel)
       for (int64_t i = 0; i < n; ++i) adv.Advance(xi, dxi, &w[size_t(i)]);
     }
-    // Refinement rounds: insert midpoints where neighbours diverged.
+    // Refinement rounds: insert particles at the q midpoints where neighbours diverged.
     for (int round = 0; round < p.max_refinement_rounds; ++round) {
       std::vector<Particle> next;
       std::vector<size_t> fresh;
@@ -266,7 +291,7 @@ IntegralSurface Build(const Field& field, const SeedingCurve& curve, const Strea
         if ((a.x_new - b.x_new).squaredNorm() <= max_edge2 || b.q - a.q < 1e-12) continue;
         Particle m;
         m.q = 0.5 * (a.q + b.q);
-        m.x = 0.5 * (a.x + b.x);  // on the chord of the previous front
+        m.x = InsertionPoint(w, i);
         m.t = a.t;
         if (field(m.x, m.t, &m.u) != integrate::SampleOutcome::kInside) continue;
         fresh.push_back(next.size());

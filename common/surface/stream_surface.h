@@ -4,7 +4,8 @@
 // The front is the time line at xi_k = k * front_step_time: every particle is advanced by the
 // same integration time, so the mesh keeps its parameterization (q, xi) exactly on the fronts.
 // After each advance, a particle is inserted between neighbours farther apart than
-// max_edge_length (started from the chord between their previous positions), a particle is
+// max_edge_length (started at its q on the previous front, interpolated by a cubic in q through
+// the neighbours: curvature-aware, not on the chord), a particle is
 // removed where its neighbours came closer than coarsen_ratio * max_edge_length, and a
 // particle that leaves the domain or enters an invalid region ends the front segment there
 // (the front tears into segments). Consecutive fronts are stitched with the shortest-diagonal

@@ -252,6 +252,46 @@ TEST(StreamSurface, NoNeedlesWhereTheSurfaceLeavesTheDomain) {
   ExpectWellFormed(s->mesh, 5.0f, /*check_boundary=*/false);
 }
 
+// Radial expansion u = (x, y, 0) from a quarter circle of radius r0: the front at time t is
+// the circle of radius r0 e^t, and inserted particles must land on it. From the chord of the
+// previous front they would start r (1 - cos(dtheta / 2)) ~ 1e-3 r inside and stay there;
+// interpolated in q through four neighbours they start within ~1e-6 r.
+TEST(StreamSurface, InsertedParticlesStayOnCurvedFronts) {
+  auto f = testing::SampleField({33, 33, 5}, {-2, -2, -0.25}, {0.125, 0.125, 0.125},
+                                [](const Vec3& x) { return Vec3(x.x(), x.y(), 0.0); });
+  const double r0 = 0.5;
+  std::vector<Vec3> arc;
+  for (int k = 0; k <= 4000; ++k) {
+    const double a = 0.5 * M_PI * k / 4000;
+    arc.emplace_back(r0 * std::cos(a), r0 * std::sin(a), 0.0);
+  }
+  StreamSurfaceParams p;
+  p.integrator.step_size = 0.01;
+  p.front_step_time = 0.05;
+  p.max_time = 1.2;
+  p.max_edge_length = 0.05;
+  absl::StatusOr<IntegralSurface> s =
+      StreamSurface(Steady(f), *SeedingCurve::FromPolyline(arc, 8), p);
+  ASSERT_TRUE(s.ok()) << s.status();
+  EXPECT_EQ(s->end, SurfaceEnd::kMaxTime);
+  const mesh::DataArray* t = s->mesh.FindPointArray("time");
+  const mesh::DataArray* q = s->mesh.FindPointArray("q");
+  ASSERT_TRUE(t && q);
+  double worst = 0;
+  int64_t on_last_front = 0;
+  for (size_t v = 0; v < s->mesh.points.size(); ++v) {
+    const double r = s->mesh.points[v].cast<double>().head<2>().norm();
+    const double exact = r0 * std::exp(double(t->values[v]));
+    worst = std::max(worst, std::abs(r - exact) / exact);
+    on_last_front += std::abs(t->values[v] - 1.2f) < 1e-5f;
+  }
+  EXPECT_LT(worst, 1e-4);
+  // The last front (length ~2.6) is refined to max_edge_length: far more particles than the
+  // 8 samples' initial refinement (~16).
+  EXPECT_GT(on_last_front, 50);
+  ExpectWellFormed(s->mesh, 1.2f);
+}
+
 TEST(StreamSurface, ThreadCountDoesNotChangeTheMesh) {
   const SteadyVelocitySource src = Steady(testing::AbcField(48));
   StreamSurfaceParams p;
