@@ -135,6 +135,91 @@ TEST(StreakSurfaces, RowsFollowTheReleaseTimes) {
     }
 }
 
+// The saddle u = (x, -y, 0) stretches a patch along x by e^t and squeezes it along y.
+std::shared_ptr<field::Snapshot> Saddle() {
+  return testing::SampleField({33, 33, 5}, {-2, -2, -0.25}, {0.125, 0.125, 0.125},
+                              [](const Vec3& x) { return Vec3(x.x(), -x.y(), 0.0); });
+}
+
+// Grid edges along p (i to i + 1) longer than `max` between living particles.
+int64_t LongPEdges(const mesh::PolyData& m, int64_t n_p, int64_t rows_q, double max) {
+  const mesh::DataArray* alive = m.FindPointArray("alive");
+  int64_t n = 0;
+  for (int64_t j = 0; j < rows_q; ++j)
+    for (int64_t i = 0; i + 1 < n_p; ++i) {
+      const size_t a = size_t(i + n_p * j);
+      n += alive->values[a] && alive->values[a + 1] &&
+           (m.points[a + 1] - m.points[a]).norm() > max;
+    }
+  return n;
+}
+
+// Uniform stretching along p splits every p interval each round, so the refined family is
+// the unrefined one at res_p = 4 x 4 + 1 (dyadic parameters: the same seeds bit for bit):
+// every member has the same vertices and triangles, and no p edge exceeds the limit. The
+// q edges shrink and are never split.
+TEST(TimeSurfaces, RefinementInsertsGridLinesInEveryMember) {
+  const SteadyVelocitySource src = *SteadyVelocitySource::Make(Saddle());
+  SeedingPatch patch{{0.1, 0.5, 0.0}, {0.3, 0.0, 0.0}, {0.0, 0.1, 0.0}, 5, 3};
+  TimeSurfaceParams p;
+  p.integrator.step_size = 0.02;
+  p.output_times = {0.5, 1.0};
+  p.refinement.max_edge_length = 0.06;
+  absl::StatusOr<std::vector<mesh::PolyData>> refined = TimeSurfaces(src, patch, p);
+  ASSERT_TRUE(refined.ok()) << refined.status();
+  ASSERT_EQ(refined->size(), 2u);
+  for (const mesh::PolyData& m : *refined) {
+    ASSERT_EQ(m.points.size(), 17u * 3);
+    EXPECT_EQ(m.triangles, (*refined)[0].triangles);
+    EXPECT_EQ(LongPEdges(m, 17, 3, 0.06), 0);
+  }
+  patch.res_p = 17;
+  p.refinement.max_edge_length = 0.0;
+  absl::StatusOr<std::vector<mesh::PolyData>> direct = TimeSurfaces(src, patch, p);
+  ASSERT_TRUE(direct.ok());
+  EXPECT_GT(LongPEdges((*direct)[1], 17, 3, 0.05), 0);  // the limit mattered
+  for (size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ((*refined)[k].points, (*direct)[k].points);
+    EXPECT_EQ((*refined)[k].triangles, (*direct)[k].triangles);
+    EXPECT_EQ((*refined)[k].FindPointArray("p")->values, (*direct)[k].FindPointArray("p")->values);
+  }
+  // Refinement stops at the seed budget.
+  patch.res_p = 5;
+  p.refinement.max_edge_length = 0.06;
+  p.refinement.max_seeds = 30;  // 9 x 3 fits, 17 x 3 does not
+  refined = TimeSurfaces(src, patch, p);
+  ASSERT_TRUE(refined.ok());
+  EXPECT_EQ((*refined)[0].points.size(), 9u * 3);
+  p.refinement.max_seeds = 2;
+  EXPECT_EQ(TimeSurfaces(src, patch, p).status().code(), absl::StatusCode::kInvalidArgument);
+}
+
+// Streak surfaces refine along the seeding curve: a seed added at q_mid releases a particle
+// at every release time, in every member; equal to the unrefined family at that resolution.
+TEST(StreakSurfaces, RefinementAddsSeedsToEveryRow) {
+  const SteadyVelocitySource src = *SteadyVelocitySource::Make(Saddle());
+  StreakSurfaceParams p;
+  p.integrator.step_size = 0.02;
+  p.release_times = {0.0, 0.25, 0.5};
+  p.output_times = {0.5, 1.0};
+  p.refinement.max_edge_length = 0.06;
+  const std::vector<Vec3> line = {Vec3(0.1, 0.5, 0), Vec3(0.4, 0.5, 0)};
+  absl::StatusOr<std::vector<mesh::PolyData>> refined =
+      StreakSurfaces(src, *SeedingCurve::FromPolyline(line, 5), p);
+  ASSERT_TRUE(refined.ok()) << refined.status();
+  p.refinement.max_edge_length = 0.0;
+  absl::StatusOr<std::vector<mesh::PolyData>> direct =
+      StreakSurfaces(src, *SeedingCurve::FromPolyline(line, 17), p);
+  ASSERT_TRUE(direct.ok());
+  for (size_t k = 0; k < 2; ++k) {
+    const mesh::PolyData& m = (*refined)[k];
+    EXPECT_EQ(m.points, (*direct)[k].points);
+    EXPECT_EQ(m.triangles, (*direct)[k].triangles);
+    EXPECT_EQ(m.FindPointArray("q")->values, (*direct)[k].FindPointArray("q")->values);
+    EXPECT_EQ(LongPEdges(m, 17, int64_t(m.points.size() / 17), 0.06), 0);
+  }
+}
+
 // A path surface through a steady field is the stream surface (times offset by seed_time).
 TEST(PathSurface, SteadyFieldGivesTheStreamSurface) {
   const SteadyVelocitySource src = *SteadyVelocitySource::Make(testing::RotationField());
