@@ -12,6 +12,7 @@
 #include <malloc.h>
 #endif
 
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "common/status/status_macros.h"
 #include "server/render/gl_program.h"
@@ -66,14 +67,17 @@ absl::Status CheckFbo(GLuint fbo, const char* what) {
 struct Renderer::Impl {
   std::unique_ptr<EglContext> context;
   int max_side = 0, max_samples = 0;
-  std::array<GLuint, 2> mesh_prog{};  // [0] lit per pixel, [1] lit per vertex (shading_rate.h)
-  GLuint glyph_prog = 0;              // box plots (parts placed from the params)
-  GLuint rigid_prog = 0;              // arrows, vorticity glyphs: scaled unit shapes
-  GLuint hatch_prog = 0;              // strain ellipsoids (rigid + compression rings)
-  GLuint line_prog = 0, bg_prog = 0, composite_prog = 0, edge_prog = 0;
+  // Scene programs, each built for the opaque pass [0] and the OIT pass [1] (the OIT builds are
+  // linked on the first translucent frame: most sessions never need them).
+  std::array<std::array<GLuint, 2>, 2> mesh_prog{};  // [vertex_lit][oit] (shading_rate.h)
+  std::array<GLuint, 2> glyph_prog{};                // box plots (parts placed from the params)
+  std::array<GLuint, 2> rigid_prog{};                // arrows, vorticity glyphs: scaled unit shapes
+  std::array<GLuint, 2> hatch_prog{};                // strain ellipsoids (rigid + compression rings)
+  std::array<GLuint, 2> line_prog{};
+  GLuint bg_prog = 0, composite_prog = 0, edge_prog = 0;
   GLuint empty_vao = 0;
   std::array<GlyphUnit, kNumGlyphUnits> units{};
-  std::map<MapKey, GLuint> map_textures;
+  std::map<MapKey, GLuint> map_buffers;  // colour maps as uniform blocks of 256 vec4
   std::vector<std::pair<float, unsigned>> cell_order;  // scratch: glyph cells by view depth
   Targets targets;
   // Last frame, for Pick.
@@ -83,43 +87,60 @@ struct Renderer::Impl {
   ~Impl() {
     if (!context) return;
     targets.Release();
-    for (auto& [key, tex] : map_textures) glDeleteTextures(1, &tex);
+    for (auto& [key, buffer] : map_buffers) glDeleteBuffers(1, &buffer);
     for (GlyphUnit& u : units) {
       glDeleteBuffers(1, &u.vbo);
       glDeleteBuffers(1, &u.ibo);
     }
-    for (GLuint p : {mesh_prog[0], mesh_prog[1], glyph_prog, rigid_prog, hatch_prog, line_prog, bg_prog,
-                     composite_prog, edge_prog}) {
-      glDeleteProgram(p);
+    for (size_t oit = 0; oit < 2; ++oit) {
+      for (GLuint p : {mesh_prog[0][oit], mesh_prog[1][oit], glyph_prog[oit], rigid_prog[oit], hatch_prog[oit],
+                       line_prog[oit]}) {
+        glDeleteProgram(p);
+      }
     }
+    for (GLuint p : {bg_prog, composite_prog, edge_prog}) glDeleteProgram(p);
     glDeleteVertexArrays(1, &empty_vao);
   }
 
-  absl::Status Init() {
-    // "#version" + defines + the shared lighting snippet + the stage (shaders.h).
-    auto source = [](const char* body, int vertex_lit, int rigid, int hatch, bool fragment) {
-      std::string s = absl::StrFormat("%s#define VERTEX_LIT %d\n#define RIGID %d\n#define HATCH %d\n",
-                                      shaders::kVersion, vertex_lit, rigid, hatch);
+  // Links the scene programs of one pass: "#version" + defines + the shared lighting snippet + the
+  // stage (shaders.h).
+  absl::Status LinkScenePrograms(int oit) {
+    auto source = [oit](const char* body, int vertex_lit, int rigid, int hatch, bool fragment) {
+      std::string s = absl::StrFormat("%s#define VERTEX_LIT %d\n#define RIGID %d\n#define HATCH %d\n#define OIT %d\n",
+                                      shaders::kVersion, vertex_lit, rigid, hatch, oit);
       s += shaders::kShading;
       if (fragment) s += shaders::kFragmentCommon;
       return s + body;
     };
+    const size_t o = static_cast<size_t>(oit);
+    const char* pass = oit ? ", OIT" : "";
     for (int lit = 0; lit < 2; ++lit) {
-      ASSIGN_OR_RETURN(mesh_prog[static_cast<size_t>(lit)],
-                       LinkProgram(lit ? "mesh (vertex lit)" : "mesh", source(shaders::kMeshVertex, lit, 0, 0, false),
-                                   "", source(shaders::kMeshFragment, lit, 0, 0, true)));
+      ASSIGN_OR_RETURN(mesh_prog[static_cast<size_t>(lit)][o],
+                       LinkProgram(absl::StrCat(lit ? "mesh (vertex lit" : "mesh (pixel lit", pass, ")"),
+                                   source(shaders::kMeshVertex, lit, 0, 0, false), "",
+                                   source(shaders::kMeshFragment, lit, 0, 0, true)));
     }
     auto glyph = [&](const char* label, int rigid, int hatch) {
-      return LinkProgram(label, source(shaders::kGlyphVertex, 0, rigid, hatch, false), "",
+      return LinkProgram(absl::StrCat(label, pass), source(shaders::kGlyphVertex, 0, rigid, hatch, false), "",
                          source(shaders::kGlyphFragment, 0, rigid, hatch, true));
     };
-    ASSIGN_OR_RETURN(glyph_prog, glyph("glyph (box plot)", 0, 0));
-    ASSIGN_OR_RETURN(rigid_prog, glyph("glyph", 1, 0));
+    ASSIGN_OR_RETURN(glyph_prog[o], glyph("glyph (box plot)", 0, 0));
+    ASSIGN_OR_RETURN(rigid_prog[o], glyph("glyph", 1, 0));
     // Strain ellipsoids: HATCH adds the varyings of the compression rings only where they are used.
-    ASSIGN_OR_RETURN(hatch_prog, glyph("glyph (hatched)", 1, 1));
-    ASSIGN_OR_RETURN(line_prog, LinkProgram("lit line", source(shaders::kLineVertex, 0, 0, 0, false),
-                                            std::string(shaders::kVersion) + shaders::kLineGeometry,
-                                            source(shaders::kLineFragment, 0, 0, 0, true)));
+    ASSIGN_OR_RETURN(hatch_prog[o], glyph("glyph (hatched)", 1, 1));
+    ASSIGN_OR_RETURN(line_prog[o], LinkProgram(absl::StrCat("lit line", pass), source(shaders::kLineVertex, 0, 0, 0, false),
+                                               std::string(shaders::kVersion) + shaders::kLineGeometry,
+                                               source(shaders::kLineFragment, 0, 0, 0, true)));
+    return absl::OkStatus();
+  }
+
+  absl::Status EnsureOitPrograms() {
+    if (line_prog[1] != 0) return absl::OkStatus();
+    return LinkScenePrograms(1);
+  }
+
+  absl::Status Init() {
+    RETURN_IF_ERROR(LinkScenePrograms(0));
     ASSIGN_OR_RETURN(bg_prog, LinkProgram("background", shaders::kFullscreenVertex, "", shaders::kBackgroundFragment));
     ASSIGN_OR_RETURN(composite_prog,
                      LinkProgram("oit composite", shaders::kFullscreenVertex, "", shaders::kCompositeFragment));
@@ -147,19 +168,19 @@ struct Renderer::Impl {
     return absl::OkStatus();
   }
 
-  GLuint MapTexture(const MapKey& key) {
-    auto it = map_textures.find(key);
-    if (it != map_textures.end()) return it->second;
+  GLuint MapBuffer(const MapKey& key) {
+    auto it = map_buffers.find(key);
+    if (it != map_buffers.end()) return it->second;
     const auto table = ColorMapTable(key.id, 256, key.reverse);
-    GLuint t = 0;
-    glCreateTextures(GL_TEXTURE_1D, 1, &t);
-    glTextureStorage1D(t, 1, GL_RGBA8, 256);
-    glTextureSubImage1D(t, 0, 0, 256, GL_RGBA, GL_UNSIGNED_BYTE, table.data());
-    glTextureParameteri(t, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    glTextureParameteri(t, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glTextureParameteri(t, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    map_textures[key] = t;
-    return t;
+    std::vector<float> rgba(256 * 4);
+    for (size_t i = 0; i < 256; ++i) {
+      for (size_t c = 0; c < 4; ++c) rgba[i * 4 + c] = static_cast<float>(table[i][c]) / 255.0f;
+    }
+    GLuint b = 0;
+    glCreateBuffers(1, &b);
+    glNamedBufferStorage(b, static_cast<GLsizeiptr>(rgba.size() * sizeof(float)), rgba.data(), 0);
+    map_buffers[key] = b;
+    return b;
   }
 
   absl::Status EnsureTargets(int w, int h, int samples) {
@@ -206,13 +227,12 @@ struct Renderer::Impl {
   }
 
   void SetCommon(GLuint prog, const Eigen::Matrix4f& view, const Eigen::Matrix4f& proj, const Camera& cam,
-                 const Eigen::Vector2f& depth_range, const RenderSettings& s, int oit) {
+                 const Eigen::Vector2f& depth_range, const RenderSettings& s) {
     SetUniform(prog, "u_view", view);
     SetUniform(prog, "u_proj", proj);
     SetUniform(prog, "u_ortho", cam.projection == Projection::kOrthographic ? 1 : 0);
     SetUniform(prog, "u_depth_range", depth_range);
     SetUniform(prog, "u_material", Eigen::Vector3f(s.ambient, s.specular, s.shininess));
-    SetUniform(prog, "u_oit", oit);
     SetUniform(prog, "u_ndc_to_view", Eigen::Vector2f(1.0f / proj(0, 0), 1.0f / proj(1, 1)));
     SetUniform(prog, "u_depth_coeffs", Eigen::Vector2f(proj(2, 2), proj(2, 3)));
     SetUniform(prog, "u_viewport", Eigen::Vector2f(static_cast<float>(targets.width), static_cast<float>(targets.height)));
@@ -223,8 +243,7 @@ struct Renderer::Impl {
     SetUniform(prog, "u_color", p.color);
     SetUniform(prog, "u_range", Eigen::Vector2f(p.lo, p.hi));
     SetUniform(prog, "u_opacity", p.opacity);
-    SetUniform(prog, "u_map", 0);
-    glBindTextureUnit(0, p.use_map ? MapTexture(p.map) : 0);
+    if (p.use_map) glBindBufferBase(GL_UNIFORM_BUFFER, 1, MapBuffer(p.map));
   }
 
   // Draws the opaque (transparent_pass = false) or transparent items. `vertex_lit` holds the
@@ -232,46 +251,47 @@ struct Renderer::Impl {
   void DrawItems(const PreparedSceneImpl& scene, bool transparent_pass, const Eigen::Matrix4f& view,
                  const Eigen::Matrix4f& proj, const Camera& cam, const Eigen::Vector2f& range,
                  const RenderSettings& s, const std::vector<bool>& vertex_lit) {
-    const int oit = transparent_pass ? 1 : 0;
+    const size_t oit = transparent_pass ? 1 : 0;
     for (size_t lit = 0; lit < 2; ++lit) {
       bool used = false;
       for (size_t i = 0; i < scene.meshes.size(); ++i) {
         const MeshDraw& m = scene.meshes[i];
         if (m.paint.Transparent() != transparent_pass || vertex_lit[i] != (lit == 1)) continue;
         if (!used) {
-          glUseProgram(mesh_prog[lit]);
-          SetCommon(mesh_prog[lit], view, proj, cam, range, s, oit);
+          glUseProgram(mesh_prog[lit][oit]);
+          SetCommon(mesh_prog[lit][oit], view, proj, cam, range, s);
           used = true;
         }
-        SetPaint(mesh_prog[lit], m.paint);
+        SetPaint(mesh_prog[lit][oit], m.paint);
         glBindVertexArray(m.vao);
         glDrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr);
       }
     }
     if (!scene.lines.empty()) {
-      glUseProgram(line_prog);
-      SetCommon(line_prog, view, proj, cam, range, s, oit);
+      const GLuint line = line_prog[oit];
+      glUseProgram(line);
+      SetCommon(line, view, proj, cam, range, s);
       for (const LineDraw& l : scene.lines) {
         if (l.paint.Transparent() != transparent_pass) continue;
-        SetPaint(line_prog, l.paint);
-        SetUniform(line_prog, "u_width_px", 0.5f * l.width_px);
+        SetPaint(line, l.paint);
+        SetUniform(line, "u_width_px", 0.5f * l.width_px);
         glBindVertexArray(l.vao);
         glDrawElements(GL_LINES, l.index_count, GL_UNSIGNED_INT, nullptr);
       }
     }
     if (!scene.glyphs.empty()) {
       const size_t b = transparent_pass ? 1 : 0;
-      for (const GLuint prog : {rigid_prog, glyph_prog, hatch_prog}) {
+      for (const GLuint prog : {rigid_prog[oit], glyph_prog[oit], hatch_prog[oit]}) {
         bool used = false;
         for (size_t i = 0; i < scene.glyphs.size(); ++i) {
           const GlyphDraw& g = scene.glyphs[i];
-          const GLuint wanted = g.kind == GlyphKind::kStrainEllipsoid ? hatch_prog
-                                : g.kind == GlyphKind::kBoxPlot       ? glyph_prog
-                                                                      : rigid_prog;
+          const GLuint wanted = g.kind == GlyphKind::kStrainEllipsoid ? hatch_prog[oit]
+                                : g.kind == GlyphKind::kBoxPlot       ? glyph_prog[oit]
+                                                                      : rigid_prog[oit];
           if (g.count[b] == 0 || wanted != prog) continue;
           if (!used) {
             glUseProgram(prog);
-            SetCommon(prog, view, proj, cam, range, s, oit);
+            SetCommon(prog, view, proj, cam, range, s);
             used = true;
           }
           SetUniform(prog, "u_opacity", transparent_pass ? g.opacity : 1.0f);
@@ -450,6 +470,7 @@ absl::StatusOr<Frame> Renderer::Render(const PreparedScene& base, const Camera& 
   }
 
   if (scene.has_transparent) {
+    RETURN_IF_ERROR(im.EnsureOitPrograms());
     // Weighted blended OIT: one unsorted pass into accum (sum of w*premultiplied colour) and
     // revealage (product of 1 - alpha), depth-tested against the opaque depth, then one resolve.
     glBindFramebuffer(GL_FRAMEBUFFER, t.oit_fbo);

@@ -1,8 +1,9 @@
 // GLSL 4.50 sources. Lighting: Blinn-Phong, two-sided (the normal is turned towards the viewer), a
 // key light near the view direction plus a weak fill; all in view space. Transparent fragments go to
-// weighted blended OIT targets (McGuire & Bavoil 2013), selected by u_oit.
+// weighted blended OIT targets (McGuire & Bavoil 2013) in the OIT builds.
 //
-// Programs are assembled as "#version 450 core" + defines + snippets + body (renderer.cc):
+// Programs are assembled as "#version 450 core" + defines + snippets + body (renderer.cc); every
+// program that draws scene objects has an OIT 0 (opaque pass) and OIT 1 (translucent pass) build.
 // kShading (lighting + colour map, used by vertex and fragment stages alike, so per-vertex and
 // per-pixel lighting are the same formula), kFragmentCommon (OIT output), then the stage body.
 // Mesh programs come in two variants: VERTEX_LIT 0 lights every fragment, VERTEX_LIT 1 lights the
@@ -22,19 +23,24 @@ uniform vec3 u_material;      // ambient, specular, shininess
 uniform int u_use_map;
 uniform vec4 u_color;
 uniform vec2 u_range;
-uniform sampler1D u_map;
+// The colour map as 256 RGBA entries in a uniform block: one constant-buffer gather per lookup in
+// any stage (a texture fetch costs far more on llvmpipe, and the vertex-lit path maps per vertex).
+layout(std140, binding = 1) uniform ColorMapTable { vec4 u_map_table[256]; };
 
 const vec3 kKeyLight = normalize(vec3(-0.35, 0.45, 1.0));
 const vec3 kFillLight = normalize(vec3(0.6, -0.3, 0.5));
 
 vec3 ViewDir(vec3 pos) { return u_ortho != 0 ? vec3(0, 0, 1) : normalize(-pos); }
 
-// Flat colour, or the scalar through the colour map (256 texels, centre-sampled).
+// Flat colour, or the scalar through the colour map: linear between the 256 entries (what a linear
+// 1D texture sampled at (t * 255 + 0.5) / 256 returns).
 vec3 BaseColor(float scalar) {
   if (u_use_map == 0) return u_color.rgb;
   float span = u_range.y - u_range.x;
   float t = span > 0.0 ? clamp((scalar - u_range.x) / span, 0.0, 1.0) : 0.5;
-  return textureLod(u_map, (t * 255.0 + 0.5) / 256.0, 0.0).rgb;
+  float x = t * 255.0;
+  int i = min(int(x), 254);
+  return mix(u_map_table[i].rgb, u_map_table[i + 1].rgb, x - float(i));
 }
 
 // Two-sided Blinn-Phong with unit view direction v (towards the eye): the normal is turned towards
@@ -51,9 +57,9 @@ vec3 Shade(vec3 base, vec3 normal, vec3 v) {
 }
 )";
 
-// Fragment output: opaque colour, or OIT accumulation + revealage.
+// Fragment output: opaque colour, or (OIT 1) OIT accumulation + revealage. A compile-time switch:
+// llvmpipe evaluates both sides of a branch on a uniform, so the opaque pass would pay the OIT math.
 inline constexpr const char* kFragmentCommon = R"(
-uniform int u_oit;
 uniform vec2 u_depth_range;   // near, far (view-space distances)
 uniform vec2 u_viewport;
 uniform vec2 u_ndc_to_view;   // (1 / P00, 1 / P11) of the projection P
@@ -75,11 +81,11 @@ float FragViewZ() {
   return u_ortho != 0 ? (zn - u_depth_coeffs.y) / u_depth_coeffs.x : -u_depth_coeffs.y / (zn + u_depth_coeffs.x);
 }
 
+#if !OIT
+void Emit(vec3 rgb, float alpha) { o_color = vec4(rgb, 1.0); }
+void Emit(vec3 rgb, float alpha, float view_z) { o_color = vec4(rgb, 1.0); }
+#else
 void Emit(vec3 rgb, float alpha, float view_z) {
-  if (u_oit == 0) {
-    o_color = vec4(rgb, 1.0);
-    return;
-  }
   // Weight: McGuire & Bavoil 2013 eq. (10) on a normalized linear depth in [0, 1]; the 3e2 cap
   // keeps the RGBA16F accumulation far from overflow for hundreds of layers.
   float zn = clamp((-view_z - u_depth_range.x) / max(u_depth_range.y - u_depth_range.x, 1e-6), 0.0, 1.0);
@@ -87,8 +93,8 @@ void Emit(vec3 rgb, float alpha, float view_z) {
   o_color = vec4(rgb * alpha, alpha) * w;
   o_reveal = vec4(alpha);
 }
-
 void Emit(vec3 rgb, float alpha) { Emit(rgb, alpha, FragViewZ()); }
+#endif
 )";
 
 inline constexpr const char* kMeshVertex = R"(
