@@ -1,4 +1,5 @@
-// Verbs for integral structures: streamlines, stream-surface.
+// Verbs for steady integral structures (streamlines, stream-surface) and the option and
+// request helpers every integral verb shares (integral_options.h).
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -9,25 +10,9 @@
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
 #include "client/cpp/cli/cli_context.h"
+#include "client/cpp/cli/integral_options.h"
 
 namespace clearflow::cli {
-namespace {
-
-// Integration options shared by the verbs, as the user typed them.
-struct IntegrationOptions {
-  std::string integrator = "rk4";
-  std::string step_unit = "time";
-  std::string direction = "forward";
-  double step = 0.0;
-  uint32_t max_steps = 0;
-  double max_length = 0.0;
-  double max_time = 0.0;
-  double tolerance = 0.0;
-  uint32_t time_step = 0;
-  std::vector<std::string> attributes;
-  std::string out;
-  std::string session;
-};
 
 void AddIntegrationOptions(CLI::App* command, IntegrationOptions& o) {
   command->add_option("--integrator", o.integrator, "rk4 (fixed step) or rk45 (Dormand-Prince)")
@@ -42,19 +27,27 @@ void AddIntegrationOptions(CLI::App* command, IntegrationOptions& o) {
   command->add_option("--max-length", o.max_length, "arc length limit per curve");
   command->add_option("--max-time", o.max_time, "integration time limit per curve");
   command->add_option("--tolerance", o.tolerance, "RK45 absolute and relative tolerance");
-  command->add_option("--direction", o.direction, "forward, backward or both")
-      ->check(CLI::IsMember({"forward", "backward", "both"}))
-      ->capture_default_str();
-  command->add_option("--time-step", o.time_step, "time step index of the field")
-      ->capture_default_str();
-  command->add_option("--attribute", o.attributes,
-                      "derived attribute sampled at every vertex (repeatable), e.g. q");
   command->add_option("--out", o.out, "output .vtp path (optional with --session)");
   command->add_option("--session", o.session,
                       "keep the result in this session as an object (for render / fetch)");
 }
 
-// --out is required unless the result stays in a session.
+void AddDirectionOption(CLI::App* command, IntegrationOptions& o, bool allow_both) {
+  command
+      ->add_option("--direction", o.direction,
+                   allow_both ? "forward, backward or both" : "forward or backward")
+      ->check(allow_both ? CLI::IsMember({"forward", "backward", "both"})
+                         : CLI::IsMember({"forward", "backward"}))
+      ->capture_default_str();
+}
+
+void AddFieldOptions(CLI::App* command, IntegrationOptions& o) {
+  command->add_option("--time-step", o.time_step, "time step index of the field")
+      ->capture_default_str();
+  command->add_option("--attribute", o.attributes,
+                      "derived attribute sampled at every vertex (repeatable), e.g. q");
+}
+
 absl::Status CheckOutput(const IntegrationOptions& o) {
   if (o.out.empty() && o.session.empty())
     return absl::InvalidArgumentError("--out is required (or --session to keep the result there)");
@@ -94,8 +87,23 @@ absl::StatusOr<v1::Vec3> ParsePoint(absl::string_view text, const std::string& w
   return v;
 }
 
-// One x,y,z seed a line; blank lines, '#' comments and a non-numeric header line are skipped.
-absl::Status ReadSeedsCsv(const std::string& path, v1::ComputeStreamlinesRequest& request) {
+absl::Status ParseSeedLine(const std::string& text, const std::string& option, v1::Vec3* start,
+                           v1::Vec3* end) {
+  std::vector<absl::string_view> ends = absl::StrSplit(text, ':');
+  if (ends.size() != 2)
+    return absl::InvalidArgumentError(
+        absl::StrCat(option, ": expected x0,y0,z0:x1,y1,z1, got '", text, "'"));
+  auto a = ParsePoint(ends[0], option + " start");
+  if (!a.ok()) return a.status();
+  auto b = ParsePoint(ends[1], option + " end");
+  if (!b.ok()) return b.status();
+  *start = *a;
+  *end = *b;
+  return absl::OkStatus();
+}
+
+absl::Status ReadSeedsCsv(const std::string& path,
+                          google::protobuf::RepeatedPtrField<v1::Vec3>* seeds) {
   std::ifstream in(path);
   if (!in) return absl::NotFoundError(absl::StrCat("cannot read seeds file ", path));
   std::string line;
@@ -106,66 +114,83 @@ absl::Status ReadSeedsCsv(const std::string& path, v1::ComputeStreamlinesRequest
     if (text.empty() || text[0] == '#') continue;
     auto point = ParsePoint(text, absl::StrCat(path, ":", number));
     if (!point.ok()) {
-      if (request.seeds_size() == 0 && number == 1) continue;  // a header such as "x,y,z"
+      if (seeds->empty() && number == 1) continue;  // a header such as "x,y,z"
       return point.status();
     }
-    *request.add_seeds() = *point;
+    *seeds->Add() = *point;
   }
-  if (request.seeds_size() == 0)
+  if (seeds->empty())
     return absl::InvalidArgumentError(absl::StrCat(path, " holds no x,y,z seed"));
   return absl::OkStatus();
 }
 
-// The fields both integral requests share, from the user's options.
-template <typename Request>
-void FillCommonFields(const std::string& dataset, const IntegrationOptions& o, Request& request) {
-  request.set_dataset(dataset);
-  request.set_session(o.session);
-  request.set_omit_geometry(o.out.empty());
-  request.set_step(o.time_step);
-  *request.mutable_params() = ToParams(o);
-  for (const std::string& a : o.attributes) request.add_attributes(a);
-}
-
-// Writes the geometry when --out was given (with --session alone it stays on the server).
 absl::Status MaybeWriteGeometry(const IntegrationOptions& o, const std::string& vtp) {
   return o.out.empty() ? absl::OkStatus() : WriteFile(o.out, vtp);
 }
 
-json TerminationsJson(const v1::ComputeStreamlinesResponse& r) {
-  json t = json::object();
-  for (const auto& c : r.terminations()) t[c.reason()] = c.count();
-  return t;
+int PrintCurves(CliContext& c, const std::string& dataset, const char* what,
+                const IntegrationOptions& o, const v1::ComputeStreamlinesResponse& r) {
+  if (absl::Status s = MaybeWriteGeometry(o, r.vtp()); !s.ok()) return Fail(s);
+  if (c.json_output) {
+    json t = json::object();
+    for (const auto& count : r.terminations()) t[count.reason()] = count.count();
+    std::cout << json{{"dataset", dataset},
+                      {"curves", r.num_curves()},
+                      {"points", r.num_points()},
+                      {"terminations", t},
+                      {"compute_seconds", r.compute_seconds()},
+                      {"object", r.object()},
+                      {"out", o.out},
+                      {"bytes", r.vtp().size()}}
+                     .dump(2)
+              << std::endl;
+    return 0;
+  }
+  std::printf("%llu %s, %llu points in %.3f s -> %s\n", (unsigned long long)r.num_curves(), what,
+              (unsigned long long)r.num_points(), r.compute_seconds(),
+              o.out.empty() ? r.object().c_str() : o.out.c_str());
+  for (const auto& t : r.terminations())
+    std::printf("  %-16s %llu\n", t.reason().c_str(), (unsigned long long)t.count());
+  return 0;
 }
+
+int PrintSurface(CliContext& c, const std::string& dataset, const char* what,
+                 const IntegrationOptions& o, const v1::ComputeStreamSurfaceResponse& r) {
+  if (absl::Status s = MaybeWriteGeometry(o, r.vtp()); !s.ok()) return Fail(s);
+  if (c.json_output) {
+    std::cout << json{{"dataset", dataset},
+                      {"vertices", r.num_vertices()},
+                      {"triangles", r.num_triangles()},
+                      {"area", r.area()},
+                      {"min_angle_degrees", r.min_angle_degrees()},
+                      {"max_edge_ratio", r.max_edge_ratio()},
+                      {"compute_seconds", r.compute_seconds()},
+                      {"object", r.object()},
+                      {"out", o.out},
+                      {"bytes", r.vtp().size()}}
+                     .dump(2)
+              << std::endl;
+    return 0;
+  }
+  std::printf("%s: %llu vertices, %llu triangles, area %g, min angle %.1f deg, %.3f s -> %s\n",
+              what, (unsigned long long)r.num_vertices(), (unsigned long long)r.num_triangles(),
+              r.area(), r.min_angle_degrees(), r.compute_seconds(),
+              o.out.empty() ? r.object().c_str() : o.out.c_str());
+  return 0;
+}
+
+namespace {
 
 int RunStreamlines(CliContext& c, const std::string& dataset, const std::string& seeds_path,
                    const IntegrationOptions& o) {
   if (absl::Status s = CheckOutput(o); !s.ok()) return Fail(s);
   v1::ComputeStreamlinesRequest request;
   FillCommonFields(dataset, o, request);
-  if (absl::Status s = ReadSeedsCsv(seeds_path, request); !s.ok()) return Fail(s);
+  FillFieldFields(o, request);
+  if (absl::Status s = ReadSeedsCsv(seeds_path, request.mutable_seeds()); !s.ok()) return Fail(s);
   auto r = c.Client().ComputeStreamlines(request);
   if (!r.ok()) return Fail(r.status());
-  if (absl::Status s = MaybeWriteGeometry(o, r->vtp()); !s.ok()) return Fail(s);
-  if (c.json_output) {
-    std::cout << json{{"dataset", dataset},
-                      {"curves", r->num_curves()},
-                      {"points", r->num_points()},
-                      {"terminations", TerminationsJson(*r)},
-                      {"compute_seconds", r->compute_seconds()},
-                      {"object", r->object()},
-                      {"out", o.out},
-                      {"bytes", r->vtp().size()}}
-                     .dump(2)
-              << std::endl;
-    return 0;
-  }
-  std::printf("%llu streamlines, %llu points in %.3f s -> %s\n",
-              (unsigned long long)r->num_curves(), (unsigned long long)r->num_points(),
-              r->compute_seconds(), o.out.empty() ? r->object().c_str() : o.out.c_str());
-  for (const auto& t : r->terminations())
-    std::printf("  %-16s %llu\n", t.reason().c_str(), (unsigned long long)t.count());
-  return 0;
+  return PrintCurves(c, dataset, "streamlines", o, *r);
 }
 
 int RunStreamSurface(CliContext& c, const std::string& dataset, const std::string& seed_line,
@@ -174,44 +199,18 @@ int RunStreamSurface(CliContext& c, const std::string& dataset, const std::strin
   if (absl::Status s = CheckOutput(o); !s.ok()) return Fail(s);
   v1::ComputeStreamSurfaceRequest request;
   FillCommonFields(dataset, o, request);
-  std::vector<absl::string_view> ends = absl::StrSplit(seed_line, ':');
-  if (ends.size() != 2)
-    return Fail(absl::InvalidArgumentError(
-        absl::StrCat("--seed-line: expected x0,y0,z0:x1,y1,z1, got '", seed_line, "'")));
-  auto a = ParsePoint(ends[0], "--seed-line start");
-  if (!a.ok()) return Fail(a.status());
-  auto b = ParsePoint(ends[1], "--seed-line end");
-  if (!b.ok()) return Fail(b.status());
-  *request.mutable_seed_start() = *a;
-  *request.mutable_seed_end() = *b;
+  FillFieldFields(o, request);
+  if (absl::Status s = ParseSeedLine(seed_line, "--seed-line", request.mutable_seed_start(),
+                                     request.mutable_seed_end());
+      !s.ok())
+    return Fail(s);
   request.set_seed_points(seed_points);
   request.set_length(length);
   request.set_front_advance(front == "time" ? v1::FRONT_ADVANCE_TIME
                                             : v1::FRONT_ADVANCE_ARC_LENGTH);
   auto r = c.Client().ComputeStreamSurface(request);
   if (!r.ok()) return Fail(r.status());
-  if (absl::Status s = MaybeWriteGeometry(o, r->vtp()); !s.ok()) return Fail(s);
-  if (c.json_output) {
-    std::cout << json{{"dataset", dataset},
-                      {"vertices", r->num_vertices()},
-                      {"triangles", r->num_triangles()},
-                      {"area", r->area()},
-                      {"min_angle_degrees", r->min_angle_degrees()},
-                      {"max_edge_ratio", r->max_edge_ratio()},
-                      {"compute_seconds", r->compute_seconds()},
-                      {"object", r->object()},
-                      {"out", o.out},
-                      {"bytes", r->vtp().size()}}
-                     .dump(2)
-              << std::endl;
-    return 0;
-  }
-  std::printf("stream surface: %llu vertices, %llu triangles, area %g, min angle %.1f deg, "
-              "%.3f s -> %s\n",
-              (unsigned long long)r->num_vertices(), (unsigned long long)r->num_triangles(),
-              r->area(), r->min_angle_degrees(), r->compute_seconds(),
-              o.out.empty() ? r->object().c_str() : o.out.c_str());
-  return 0;
+  return PrintSurface(c, dataset, "stream surface", o, *r);
 }
 
 }  // namespace
@@ -226,6 +225,8 @@ void AddIntegralVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs) {
     command->add_option("dataset", *dataset, "dataset name")->required();
     command->add_option("--seeds", *seeds, "CSV file, one x,y,z seed a line")->required();
     AddIntegrationOptions(command, *options);
+    AddDirectionOption(command, *options);
+    AddFieldOptions(command, *options);
     AddJsonFlag(command, c);
     verbs.push_back({command, [&c, dataset, seeds, options] {
                        return RunStreamlines(c, *dataset, *seeds, *options);
@@ -254,6 +255,8 @@ void AddIntegralVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs) {
         ->check(CLI::IsMember({"length", "time"}))
         ->capture_default_str();
     AddIntegrationOptions(command, *options);
+    AddDirectionOption(command, *options);
+    AddFieldOptions(command, *options);
     AddJsonFlag(command, c);
     verbs.push_back({command, [&c, dataset, seed_line, seed_points, length, front, options] {
                        return RunStreamSurface(c, *dataset, *seed_line, *seed_points, *length,

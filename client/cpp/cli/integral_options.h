@@ -1,0 +1,78 @@
+// Options and request-filling helpers that every integral-structure verb shares
+// (integral_verbs.cc: steady structures; family_verbs.cc: time-dependent ones and families).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "client/cpp/cli/cli_context.h"
+
+namespace clearflow::cli {
+
+// Integration options, as the user typed them.
+struct IntegrationOptions {
+  std::string integrator = "rk4";
+  std::string step_unit = "time";
+  std::string direction = "forward";
+  double step = 0.0;
+  uint32_t max_steps = 0;
+  double max_length = 0.0;
+  double max_time = 0.0;
+  double tolerance = 0.0;
+  uint32_t time_step = 0;
+  std::vector<std::string> attributes;
+  std::string out;
+  std::string session;
+};
+
+// --integrator --step --step-unit --max-steps --max-length --max-time --tolerance --out
+// --session.
+void AddIntegrationOptions(CLI::App* command, IntegrationOptions& o);
+// --direction (forward, backward, both unless `allow_both` is false).
+void AddDirectionOption(CLI::App* command, IntegrationOptions& o, bool allow_both = true);
+// --time-step and --attribute: the field step of a steady structure, sampled attributes.
+void AddFieldOptions(CLI::App* command, IntegrationOptions& o);
+
+// --out is required unless the result stays in a session.
+absl::Status CheckOutput(const IntegrationOptions& o);
+v1::IntegrationParams ToParams(const IntegrationOptions& o);
+
+// "x,y,z"; errors name `where`.
+absl::StatusOr<v1::Vec3> ParsePoint(absl::string_view text, const std::string& where);
+// "x0,y0,z0:x1,y1,z1" into the two ends; errors name `option`.
+absl::Status ParseSeedLine(const std::string& text, const std::string& option, v1::Vec3* start,
+                           v1::Vec3* end);
+// One x,y,z seed a line; blank lines, '#' comments and a non-numeric header line are skipped.
+absl::Status ReadSeedsCsv(const std::string& path,
+                          google::protobuf::RepeatedPtrField<v1::Vec3>* seeds);
+
+// dataset, session, omit_geometry (no --out) and params, which every integral request has.
+template <typename Request>
+void FillCommonFields(const std::string& dataset, const IntegrationOptions& o, Request& request) {
+  request.set_dataset(dataset);
+  request.set_session(o.session);
+  request.set_omit_geometry(o.out.empty());
+  *request.mutable_params() = ToParams(o);
+}
+// The field step and sampled attributes of a steady structure's request.
+template <typename Request>
+void FillFieldFields(const IntegrationOptions& o, Request& request) {
+  request.set_step(o.time_step);
+  for (const std::string& a : o.attributes) request.add_attributes(a);
+}
+
+// Writes the geometry when --out was given (with --session alone it stays on the server).
+absl::Status MaybeWriteGeometry(const IntegrationOptions& o, const std::string& vtp);
+
+// Prints a curve-set answer (streamlines, path lines): JSON with counts and terminations, or
+// a summary line per reason. `what` names the curves ("streamlines").
+int PrintCurves(CliContext& c, const std::string& dataset, const char* what,
+                const IntegrationOptions& o, const v1::ComputeStreamlinesResponse& r);
+// Prints a surface answer (stream surface, path surface).
+int PrintSurface(CliContext& c, const std::string& dataset, const char* what,
+                 const IntegrationOptions& o, const v1::ComputeStreamSurfaceResponse& r);
+
+}  // namespace clearflow::cli
