@@ -1,0 +1,375 @@
+// Verbs for time-dependent integral structures: pathlines, path-surface (one .vtp each) and
+// the families streaklines, timelines, streak-surface, time-surfaces (one mesh per output
+// time: written as <out>_<k>.vtp plus <out>.pvd, a collection ParaView opens as a series).
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <tuple>
+
+#include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_split.h"
+#include "absl/strings/strip.h"
+#include "client/cpp/cli/cli_context.h"
+#include "client/cpp/cli/integral_options.h"
+
+namespace clearflow::cli {
+namespace {
+
+// "t0,t1,t2" (explicit, increasing) or "START:END:COUNT" (evenly spaced, inclusive).
+absl::StatusOr<v1::TimeList> ParseTimeList(const std::string& text, const std::string& option) {
+  v1::TimeList list;
+  if (absl::StrContains(text, ':')) {
+    std::vector<absl::string_view> parts = absl::StrSplit(text, ':');
+    double start, end;
+    uint32_t count;
+    if (parts.size() != 3 || !absl::SimpleAtod(parts[0], &start) ||
+        !absl::SimpleAtod(parts[1], &end) || !absl::SimpleAtoi(parts[2], &count))
+      return absl::InvalidArgumentError(
+          absl::StrCat(option, ": expected START:END:COUNT or t0,t1,..., got '", text, "'"));
+    list.set_start(start);
+    list.set_end(end);
+    list.set_count(count);
+    return list;
+  }
+  for (absl::string_view part : absl::StrSplit(text, ',')) {
+    double t;
+    if (!absl::SimpleAtod(absl::StripAsciiWhitespace(part), &t))
+      return absl::InvalidArgumentError(
+          absl::StrCat(option, ": '", part, "' is not a number (expected t0,t1,... or "
+                       "START:END:COUNT)"));
+    list.add_times(t);
+  }
+  return list;
+}
+
+// <out> without a .vtp / .pvd suffix: members go to <base>_<k>.vtp, the collection to
+// <base>.pvd.
+std::string FamilyBase(const std::string& out) {
+  for (const char* suffix : {".vtp", ".pvd"})
+    if (absl::EndsWith(out, suffix)) return out.substr(0, out.size() - 4);
+  return out;
+}
+
+// Writes every member and the .pvd that lists them with their times (file names relative
+// to the .pvd's folder, so the set can be moved as a whole). Returns the member paths.
+absl::StatusOr<std::vector<std::string>> WriteFamily(const std::string& out,
+                                                     const v1::ComputeFamilyResponse& r) {
+  const std::string base = FamilyBase(out);
+  std::vector<std::string> paths;
+  std::string pvd =
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" "
+      "byte_order=\"LittleEndian\">\n  <Collection>\n";
+  for (int k = 0; k < r.members_size(); ++k) {
+    const std::string path = absl::StrCat(base, "_", k, ".vtp");
+    if (absl::Status s = WriteFile(path, r.members(k).vtp()); !s.ok()) return s;
+    absl::StrAppend(&pvd,
+                    absl::StrFormat("    <DataSet timestep=\"%.17g\" part=\"0\" file=\"%s\"/>\n",
+                                    r.members(k).time(),
+                                    std::filesystem::path(path).filename().string()));
+    paths.push_back(path);
+  }
+  pvd += "  </Collection>\n</VTKFile>\n";
+  if (absl::Status s = WriteFile(base + ".pvd", pvd); !s.ok()) return s;
+  return paths;
+}
+
+int PrintFamily(CliContext& c, const std::string& dataset, const char* kind,
+                const IntegrationOptions& o, const v1::ComputeFamilyResponse& r) {
+  std::vector<std::string> paths(size_t(r.members_size()));
+  if (!o.out.empty()) {
+    auto written = WriteFamily(o.out, r);
+    if (!written.ok()) return Fail(written.status());
+    paths = *written;
+  }
+  const std::string pvd = o.out.empty() ? "" : FamilyBase(o.out) + ".pvd";
+  if (c.json_output) {
+    json members = json::array();
+    for (int k = 0; k < r.members_size(); ++k) {
+      const v1::FamilyMember& m = r.members(k);
+      members.push_back({{"time", m.time()},
+                         {"points", m.num_points()},
+                         {"lines", m.num_lines()},
+                         {"triangles", m.num_triangles()},
+                         {"alive", m.alive()},
+                         {"ended", m.ended()},
+                         {"object", m.object()},
+                         {"out", paths[size_t(k)]},
+                         {"bytes", m.vtp().size()}});
+    }
+    std::cout << json{{"dataset", dataset},
+                      {"kind", kind},
+                      {"members", members},
+                      {"compute_seconds", r.compute_seconds()},
+                      {"pvd", pvd}}
+                     .dump(2)
+              << std::endl;
+    return 0;
+  }
+  std::printf("%s: %d members in %.3f s%s%s\n", kind, r.members_size(), r.compute_seconds(),
+              pvd.empty() ? "" : " -> ", pvd.c_str());
+  for (const v1::FamilyMember& m : r.members())
+    std::printf("  t=%-10g %8llu points %8llu lines %8llu triangles  alive %llu ended %llu %s\n",
+                m.time(), (unsigned long long)m.num_points(), (unsigned long long)m.num_lines(),
+                (unsigned long long)m.num_triangles(), (unsigned long long)m.alive(),
+                (unsigned long long)m.ended(), m.object().c_str());
+  return 0;
+}
+
+// What the family verbs take besides the integration options.
+struct FamilyOptions {
+  std::string seeds;          // CSV path (path lines, streak lines)
+  std::string seed_line;      // x0,y0,z0:x1,y1,z1
+  uint32_t seed_points = 0;   // 0 = server default (100)
+  double seed_time = NAN;     // NaN = the dataset's first time
+  double length = 0;          // path surface
+  std::string front = "length";
+  std::string release_times, output_times;
+  std::string origin, edge_p, edge_q;
+  uint32_t res_p = 0, res_q = 0;
+};
+
+template <typename Request>
+void SetSeedTime(const FamilyOptions& f, Request& request) {
+  if (!std::isnan(f.seed_time)) request.set_seed_time(f.seed_time);
+}
+
+absl::Status FillTimes(const std::string& text, const char* option, v1::TimeList* list) {
+  auto parsed = ParseTimeList(text, option);
+  if (!parsed.ok()) return parsed.status();
+  *list = *parsed;
+  return absl::OkStatus();
+}
+
+int RunPathlines(CliContext& c, const std::string& dataset, const FamilyOptions& f,
+                 const IntegrationOptions& o) {
+  if (absl::Status s = CheckOutput(o); !s.ok()) return Fail(s);
+  v1::ComputePathlinesRequest request;
+  FillCommonFields(dataset, o, request);
+  SetSeedTime(f, request);
+  if (absl::Status s = ReadSeedsCsv(f.seeds, request.mutable_seeds()); !s.ok()) return Fail(s);
+  auto r = c.Client().ComputePathlines(request);
+  if (!r.ok()) return Fail(r.status());
+  return PrintCurves(c, dataset, "path lines", o, *r);
+}
+
+int RunPathSurface(CliContext& c, const std::string& dataset, const FamilyOptions& f,
+                   const IntegrationOptions& o) {
+  if (absl::Status s = CheckOutput(o); !s.ok()) return Fail(s);
+  v1::ComputePathSurfaceRequest request;
+  FillCommonFields(dataset, o, request);
+  SetSeedTime(f, request);
+  if (absl::Status s = ParseSeedLine(f.seed_line, "--seed-line", request.mutable_seed_start(),
+                                     request.mutable_seed_end());
+      !s.ok())
+    return Fail(s);
+  request.set_seed_points(f.seed_points);
+  request.set_length(f.length);
+  request.set_front_advance(f.front == "time" ? v1::FRONT_ADVANCE_TIME
+                                              : v1::FRONT_ADVANCE_ARC_LENGTH);
+  auto r = c.Client().ComputePathSurface(request);
+  if (!r.ok()) return Fail(r.status());
+  return PrintSurface(c, dataset, "path surface", o, *r);
+}
+
+int RunStreaklines(CliContext& c, const std::string& dataset, const FamilyOptions& f,
+                   const IntegrationOptions& o) {
+  if (absl::Status s = CheckOutput(o); !s.ok()) return Fail(s);
+  v1::ComputeStreaklinesRequest request;
+  FillCommonFields(dataset, o, request);
+  if (absl::Status s = ReadSeedsCsv(f.seeds, request.mutable_seeds()); !s.ok()) return Fail(s);
+  if (absl::Status s = FillTimes(f.release_times, "--release-times",
+                                 request.mutable_release_times());
+      !s.ok())
+    return Fail(s);
+  if (absl::Status s = FillTimes(f.output_times, "--output-times", request.mutable_output_times());
+      !s.ok())
+    return Fail(s);
+  auto r = c.Client().ComputeStreaklines(request);
+  if (!r.ok()) return Fail(r.status());
+  return PrintFamily(c, dataset, "streaklines", o, *r);
+}
+
+int RunTimelines(CliContext& c, const std::string& dataset, const FamilyOptions& f,
+                 const IntegrationOptions& o) {
+  if (absl::Status s = CheckOutput(o); !s.ok()) return Fail(s);
+  v1::ComputeTimelinesRequest request;
+  FillCommonFields(dataset, o, request);
+  SetSeedTime(f, request);
+  if (absl::Status s = ParseSeedLine(f.seed_line, "--seed-line", request.mutable_seed_start(),
+                                     request.mutable_seed_end());
+      !s.ok())
+    return Fail(s);
+  request.set_seed_points(f.seed_points);
+  if (absl::Status s = FillTimes(f.output_times, "--output-times", request.mutable_output_times());
+      !s.ok())
+    return Fail(s);
+  auto r = c.Client().ComputeTimelines(request);
+  if (!r.ok()) return Fail(r.status());
+  return PrintFamily(c, dataset, "timelines", o, *r);
+}
+
+int RunStreakSurface(CliContext& c, const std::string& dataset, const FamilyOptions& f,
+                     const IntegrationOptions& o) {
+  if (absl::Status s = CheckOutput(o); !s.ok()) return Fail(s);
+  v1::ComputeStreakSurfacesRequest request;
+  FillCommonFields(dataset, o, request);
+  if (absl::Status s = ParseSeedLine(f.seed_line, "--seed-line", request.mutable_seed_start(),
+                                     request.mutable_seed_end());
+      !s.ok())
+    return Fail(s);
+  request.set_seed_points(f.seed_points);
+  if (absl::Status s = FillTimes(f.release_times, "--release-times",
+                                 request.mutable_release_times());
+      !s.ok())
+    return Fail(s);
+  if (absl::Status s = FillTimes(f.output_times, "--output-times", request.mutable_output_times());
+      !s.ok())
+    return Fail(s);
+  auto r = c.Client().ComputeStreakSurfaces(request);
+  if (!r.ok()) return Fail(r.status());
+  return PrintFamily(c, dataset, "streak-surface", o, *r);
+}
+
+int RunTimeSurfaces(CliContext& c, const std::string& dataset, const FamilyOptions& f,
+                    const IntegrationOptions& o) {
+  if (absl::Status s = CheckOutput(o); !s.ok()) return Fail(s);
+  v1::ComputeTimeSurfacesRequest request;
+  FillCommonFields(dataset, o, request);
+  SetSeedTime(f, request);
+  for (const auto& [text, option, target] :
+       {std::tuple{&f.origin, "--origin", request.mutable_origin()},
+        std::tuple{&f.edge_p, "--edge-p", request.mutable_edge_p()},
+        std::tuple{&f.edge_q, "--edge-q", request.mutable_edge_q()}}) {
+    auto point = ParsePoint(*text, option);
+    if (!point.ok()) return Fail(point.status());
+    *target = *point;
+  }
+  request.set_res_p(f.res_p);
+  request.set_res_q(f.res_q);
+  if (absl::Status s = FillTimes(f.output_times, "--output-times", request.mutable_output_times());
+      !s.ok())
+    return Fail(s);
+  auto r = c.Client().ComputeTimeSurfaces(request);
+  if (!r.ok()) return Fail(r.status());
+  return PrintFamily(c, dataset, "time-surfaces", o, *r);
+}
+
+using Runner = int (*)(CliContext&, const std::string&, const FamilyOptions&,
+                       const IntegrationOptions&);
+
+// One verb: dataset argument, the integration options, then what `add` adds.
+template <typename AddOptions>
+void AddVerb(CLI::App& app, CliContext& c, std::vector<Verb>& verbs, const char* name,
+             const char* help, Runner run, AddOptions add) {
+  auto dataset = std::make_shared<std::string>();
+  auto f = std::make_shared<FamilyOptions>();
+  auto o = std::make_shared<IntegrationOptions>();
+  CLI::App* command = app.add_subcommand(name, help);
+  command
+      ->add_option("dataset", *dataset, "dataset name (time-dependent, e.g. builtin/double_gyre)")
+      ->required();
+  add(command, *f, *o);
+  AddIntegrationOptions(command, *o);
+  AddJsonFlag(command, c);
+  verbs.push_back({command, [&c, dataset, f, o, run] { return run(c, *dataset, *f, *o); }});
+}
+
+void AddSeedTime(CLI::App* command, FamilyOptions& f) {
+  command->add_option("--seed-time", f.seed_time,
+                      "release time (dataset time units); default the dataset's first time");
+}
+
+void AddSeedLine(CLI::App* command, FamilyOptions& f) {
+  command->add_option("--seed-line", f.seed_line, "x0,y0,z0:x1,y1,z1")->required();
+  command->add_option("--seed-points", f.seed_points, "particles on the seeding line; default 100");
+}
+
+void AddReleaseTimes(CLI::App* command, FamilyOptions& f) {
+  command
+      ->add_option("--release-times", f.release_times,
+                   "t0,t1,... or START:END:COUNT: a particle leaves each seed at each time")
+      ->required();
+}
+
+void AddOutputTimes(CLI::App* command, FamilyOptions& f) {
+  command
+      ->add_option("--output-times", f.output_times,
+                   "t0,t1,... or START:END:COUNT: one member (.vtp) per time")
+      ->required();
+}
+
+}  // namespace
+
+void AddFamilyVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs) {
+  AddVerb(app, c, verbs, "pathlines",
+          "path lines through the time-dependent field from seeds released at --seed-time "
+          "(.vtp, one polyline per seed; on steady data they equal streamlines)",
+          RunPathlines, [](CLI::App* command, FamilyOptions& f, IntegrationOptions& o) {
+            command->add_option("--seeds", f.seeds, "CSV file, one x,y,z seed a line")
+                ->required();
+            AddSeedTime(command, f);
+            AddDirectionOption(command, o);
+          });
+  AddVerb(app, c, verbs, "path-surface",
+          "path surface: a seeding line's front advected through the time-dependent field "
+          "(.vtp with q, time)",
+          RunPathSurface, [](CLI::App* command, FamilyOptions& f, IntegrationOptions& o) {
+            AddSeedLine(command, f);
+            AddSeedTime(command, f);
+            command
+                ->add_option("--length", f.length,
+                             "how far the front advances: arc length (--front length) or "
+                             "integration time (--front time)")
+                ->required();
+            command->add_option("--front", f.front, "length or time (as stream-surface)")
+                ->check(CLI::IsMember({"length", "time"}))
+                ->capture_default_str();
+            AddDirectionOption(command, o, /*allow_both=*/false);
+          });
+  AddVerb(app, c, verbs, "streaklines",
+          "streak lines: every seed releases particles at --release-times; one .vtp per "
+          "--output-times entry plus a .pvd",
+          RunStreaklines, [](CLI::App* command, FamilyOptions& f, IntegrationOptions&) {
+            command->add_option("--seeds", f.seeds, "CSV file, one x,y,z seed a line")
+                ->required();
+            AddReleaseTimes(command, f);
+            AddOutputTimes(command, f);
+          });
+  AddVerb(app, c, verbs, "timelines",
+          "time lines: a seeding line released at --seed-time; one .vtp per --output-times "
+          "entry plus a .pvd",
+          RunTimelines, [](CLI::App* command, FamilyOptions& f, IntegrationOptions&) {
+            AddSeedLine(command, f);
+            AddSeedTime(command, f);
+            AddOutputTimes(command, f);
+          });
+  AddVerb(app, c, verbs, "streak-surface",
+          "streak surface: a seeding line releasing a row at each --release-times entry; one "
+          ".vtp per --output-times entry plus a .pvd",
+          RunStreakSurface, [](CLI::App* command, FamilyOptions& f, IntegrationOptions&) {
+            AddSeedLine(command, f);
+            AddReleaseTimes(command, f);
+            AddOutputTimes(command, f);
+          });
+  AddVerb(app, c, verbs, "time-surfaces",
+          "time surfaces from a seeding patch released at --seed-time; one .vtp per "
+          "--output-times entry (same vertices in the same order) plus a .pvd",
+          RunTimeSurfaces, [](CLI::App* command, FamilyOptions& f, IntegrationOptions&) {
+            command->add_option("--origin", f.origin, "patch corner x,y,z")->required();
+            command->add_option("--edge-p", f.edge_p, "first patch edge vector x,y,z")
+                ->required();
+            command->add_option("--edge-q", f.edge_q, "second patch edge vector x,y,z")
+                ->required();
+            command->add_option("--res-p", f.res_p, "points along --edge-p (>= 2); default 20");
+            command->add_option("--res-q", f.res_q, "points along --edge-q (>= 2); default 20");
+            AddSeedTime(command, f);
+            AddOutputTimes(command, f);
+          });
+}
+
+}  // namespace clearflow::cli

@@ -1,0 +1,248 @@
+// End to end: parameter changes on the Interact stream. A live object (a streamline rake
+// or a stream surface the stream computes itself) is recomputed only when its recipe
+// changes; style changes rebuild the scene; camera moves only re-draw. Also the CLI's
+// --steps script.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "client/cpp/clearflow_client.h"
+#include "tests/e2e/server_process.h"
+
+namespace clearflow::testing {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+class LiveInteractE2eTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    server_ = new ServerProcess();
+    dir_ = fs::temp_directory_path() / ("clearflow-live-e2e-" + std::to_string(getpid()));
+    fs::create_directories(dir_);
+  }
+  static void TearDownTestSuite() {
+    delete server_;
+    fs::remove_all(dir_);
+  }
+  void SetUp() override {
+    ASSERT_TRUE(server_->ok()) << server_->error();
+    client_ =
+        std::make_unique<client::ClearFlowClient>(server_->address(), std::chrono::seconds(120));
+    auto session = client_->CreateSession(0);
+    ASSERT_TRUE(session.ok()) << session.status();
+    session_ = session->name();
+    // Skip where the server has no EGL renderer (nothing can draw then).
+    auto stream = client_->Interact();
+    v1::InteractRequest probe = Request(1, Rake(1, 1, 1, 3), true);
+    probe.set_width(16);
+    probe.set_height(16);
+    ASSERT_TRUE(stream->Write(probe));
+    stream->WritesDone();
+    v1::Frame frame;
+    while (stream->Read(&frame)) {
+    }
+    const absl::Status s = stream->Finish();
+    if (s.code() == absl::StatusCode::kUnavailable) GTEST_SKIP() << s;
+    ASSERT_TRUE(s.ok()) << s;
+  }
+
+  // Streamlines in the ABC flow from `count` seeds on a rake from (x, y, z) to (x+3, y+3, z+3).
+  static v1::LiveObject Rake(double x, double y, double z, uint32_t count) {
+    v1::LiveObject live;
+    live.set_id("rake");
+    v1::ComputeStreamlinesRequest* r = live.mutable_streamlines();
+    r->set_dataset("builtin/abc");
+    r->mutable_params()->set_step(0.05);
+    r->mutable_params()->set_max_steps(200);
+    v1::SeedRake* rake = live.mutable_rake();
+    rake->mutable_start()->set_x(x), rake->mutable_start()->set_y(y);
+    rake->mutable_start()->set_z(z);
+    rake->mutable_end()->set_x(x + 3), rake->mutable_end()->set_y(y + 3);
+    rake->mutable_end()->set_z(z + 3);
+    rake->set_count(count);
+    return live;
+  }
+
+  v1::InteractRequest Request(uint64_t id, const v1::LiveObject* live, bool items,
+                              double azimuth = 30, const std::string& color_map = "") {
+    v1::InteractRequest r;
+    r.set_request_id(id);
+    r.set_session(session_);
+    if (live) *r.add_live() = *live;
+    if (items) {
+      v1::RenderItem* item = r.add_items();
+      item->set_object("live/rake");
+      item->set_color_by("speed");
+      item->set_color_map(color_map);
+    }
+    r.set_width(240);
+    r.set_height(180);
+    r.mutable_camera()->set_azimuth_deg(azimuth);
+    r.mutable_camera()->set_elevation_deg(20);
+    return r;
+  }
+  v1::InteractRequest Request(uint64_t id, const v1::LiveObject& live, bool items) {
+    return Request(id, &live, items);
+  }
+
+  size_t ObjectCount() {
+    auto list = client_->ListObjects(session_);
+    EXPECT_TRUE(list.ok()) << list.status();
+    return list.ok() ? size_t(list->objects_size()) : 0;
+  }
+
+  static ServerProcess* server_;
+  static fs::path dir_;
+  std::unique_ptr<client::ClearFlowClient> client_;
+  std::string session_;
+};
+ServerProcess* LiveInteractE2eTest::server_ = nullptr;
+fs::path LiveInteractE2eTest::dir_;
+
+// Writes one request and reads its frame (lock step: nothing is coalesced).
+v1::Frame Step(client::InteractStream& stream, const v1::InteractRequest& request) {
+  v1::Frame frame;
+  EXPECT_TRUE(stream.Write(request));
+  EXPECT_TRUE(stream.Read(&frame));
+  EXPECT_EQ(frame.request_id(), request.request_id());
+  return frame;
+}
+
+std::vector<std::string> Recomputed(const v1::Frame& f) {
+  return {f.recomputed().begin(), f.recomputed().end()};
+}
+
+TEST_F(LiveInteractE2eTest, OnlyWhatChangedIsRecomputed) {
+  const size_t objects_before = ObjectCount();
+  auto stream = client_->Interact();
+  const v1::LiveObject first = Rake(1, 1, 1, 8);
+  const v1::Frame f1 = Step(*stream, Request(1, first, true));
+  EXPECT_EQ(Recomputed(f1), std::vector<std::string>{"rake"});
+  EXPECT_GT(f1.compute_seconds(), 0.0);
+  EXPECT_EQ(ObjectCount(), objects_before + 1) << "the live object lives in the session";
+
+  // A camera move: nothing recomputed or rebuilt, a different picture.
+  const v1::Frame f2 = Step(*stream, Request(2, nullptr, false, 75));
+  EXPECT_TRUE(Recomputed(f2).empty());
+  EXPECT_EQ(f2.compute_seconds(), 0.0);
+  EXPECT_NE(f2.png(), f1.png());
+
+  // The same recipe sent again costs nothing: the same picture.
+  const v1::Frame f3 = Step(*stream, [&] {
+    v1::InteractRequest r = Request(3, &first, false, 75);
+    return r;
+  }());
+  EXPECT_TRUE(Recomputed(f3).empty());
+  EXPECT_EQ(f3.compute_seconds(), 0.0);
+  EXPECT_EQ(f3.png(), f2.png());
+
+  // The seed moves (and there are more seeds): the curves are recomputed, the picture changes.
+  const v1::LiveObject moved = Rake(2, 1.5, 0.5, 20);
+  const v1::Frame f4 = Step(*stream, Request(4, &moved, false, 75));
+  EXPECT_EQ(Recomputed(f4), std::vector<std::string>{"rake"});
+  EXPECT_GT(f4.compute_seconds(), 0.0);
+  EXPECT_NE(f4.png(), f3.png());
+  EXPECT_EQ(ObjectCount(), objects_before + 1) << "the old geometry is replaced, not kept";
+
+  // A colour map change: the scene is rebuilt (compute > 0) but nothing is recomputed.
+  const v1::Frame f5 = Step(*stream, Request(5, nullptr, true, 75, "Greys"));
+  EXPECT_TRUE(Recomputed(f5).empty());
+  EXPECT_GT(f5.compute_seconds(), 0.0);
+  EXPECT_NE(f5.png(), f4.png());
+
+  ASSERT_TRUE(stream->WritesDone());
+  v1::Frame extra;
+  EXPECT_FALSE(stream->Read(&extra));
+  EXPECT_TRUE(stream->Finish().ok());
+  EXPECT_EQ(ObjectCount(), objects_before) << "the stream's live objects go with it";
+}
+
+TEST_F(LiveInteractE2eTest, BadLiveObjectsEndTheStreamNamingTheField) {
+  {
+    auto stream = client_->Interact();
+    v1::LiveObject bad = Rake(1, 1, 1, 4);
+    bad.mutable_streamlines()->mutable_params()->set_step(-1);
+    stream->Write(Request(1, bad, true));
+    v1::Frame frame;
+    EXPECT_FALSE(stream->Read(&frame));
+    const absl::Status s = stream->Finish();
+    EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument) << s;
+    EXPECT_NE(s.message().find("live[0]"), std::string::npos) << s;
+    EXPECT_NE(s.message().find("params.step"), std::string::npos) << s;
+  }
+  {
+    auto stream = client_->Interact();
+    v1::InteractRequest r = Request(1, nullptr, true);  // draws live/rake, never defined
+    stream->Write(r);
+    v1::Frame frame;
+    EXPECT_FALSE(stream->Read(&frame));
+    const absl::Status s = stream->Finish();
+    EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument) << s;
+    EXPECT_NE(s.message().find("items[0].object 'live/rake'"), std::string::npos) << s;
+  }
+  {
+    auto stream = client_->Interact();
+    v1::LiveObject bad = Rake(1, 1, 1, 200'000);
+    stream->Write(Request(1, bad, true));
+    v1::Frame frame;
+    EXPECT_FALSE(stream->Read(&frame));
+    const absl::Status s = stream->Finish();
+    EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument) << s;
+    EXPECT_NE(s.message().find("rake.count"), std::string::npos) << s;
+  }
+  // The server still serves.
+  auto stream = client_->Interact();
+  Step(*stream, Request(1, Rake(1, 1, 1, 3), true));
+  stream->WritesDone();
+  v1::Frame frame;
+  EXPECT_FALSE(stream->Read(&frame));
+  EXPECT_TRUE(stream->Finish().ok());
+}
+
+TEST_F(LiveInteractE2eTest, CliStepsScriptChangesParameters) {
+  const std::string steps = (dir_ / "steps.txt").string();
+  std::ofstream(steps) << "# a stream surface in the ABC flow; a camera move; a moved seed\n"
+                          "kind=stream-surface dataset=builtin/abc seed-line=1,1,1:2,2,1 "
+                          "seed-points=20 length=2 step=0.1 color-by=speed\n"
+                          "azimuth=60\n"
+                          "seed=2,2,2 color-map=Greys\n";
+  const std::string out = (dir_ / "steps").string();
+  const CommandResult r = RunCommand(
+      {BinaryPath("clearflow"), "--server", server_->address(), "--json", "interactive",
+       "--session", session_, "--steps", steps, "--width", "200", "--height", "150",
+       "--out-dir", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j.at("requests").get<int>(), 3);
+  EXPECT_EQ(j.at("last_request_id").get<int>(), 3);
+  EXPECT_EQ(j.at("frames").get<int>() + j.at("dropped").get<int>(), 3);
+  int recomputed = 0;
+  for (const json& f : j.at("per_frame")) {
+    if (!f.at("recomputed").empty()) {
+      ++recomputed;
+      EXPECT_EQ(f.at("recomputed")[0].get<std::string>(), "live");
+      EXPECT_GT(f.at("compute_seconds").get<double>(), 0.0);
+    }
+  }
+  EXPECT_GE(recomputed, 1);
+  // The frame answering the moved seed (request 3) recomputed it, coalesced or not.
+  EXPECT_FALSE(j.at("per_frame").back().at("recomputed").empty());
+
+  // A bad key names the line and the key.
+  std::ofstream(steps) << "azimuth=10\nwobble=3\n";
+  const CommandResult bad =
+      RunCommand({BinaryPath("clearflow"), "--server", server_->address(), "interactive",
+                  "--session", session_, "--item", "live/x", "--steps", steps});
+  EXPECT_EQ(bad.exit_code, 2) << bad.err;
+  EXPECT_NE(bad.err.find(":2: unknown key 'wobble'"), std::string::npos) << bad.err;
+}
+
+}  // namespace
+}  // namespace clearflow::testing

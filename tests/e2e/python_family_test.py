@@ -1,0 +1,108 @@
+#!/usr/bin/python3
+"""End to end: the Python client's time-dependent structures (path lines, families) and
+interactive parameter changes (Live objects) against the real server.
+
+Run by ctest as: /usr/bin/python3 python_family_test.py BUILD_DIR
+"""
+import os
+import sys
+import tempfile
+import unittest
+
+BUILD = sys.argv[1] if len(sys.argv) > 1 else "build"
+sys.path.insert(0, os.path.join(BUILD, "python"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+import grpc  # noqa: E402
+import clearflow  # noqa: E402
+from clearflow import Live, RenderItem, TimeRange, View  # noqa: E402
+from python_server import ServerProcess  # noqa: E402
+
+GYRE = "builtin/double_gyre"
+Code = grpc.StatusCode
+
+
+class FamilyTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.server = ServerProcess(BUILD)
+        cls.client = clearflow.Client(cls.server.address)
+        cls.tmp = tempfile.TemporaryDirectory(prefix="clearflow-py-family-")
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.client.close()
+        cls.server.stop()
+        cls.tmp.cleanup()
+
+    def test_pathlines_on_steady_data_equal_streamlines(self):
+        seeds = [(0.1, 0.2, 0.3), (-0.5, 0.5, 0.0)]
+        s = self.client.streamlines("builtin/saddle", seeds, step=0.05, max_steps=200)
+        p = self.client.pathlines("builtin/saddle", seeds, step=0.05, max_steps=200)
+        self.assertEqual((p.num_curves, p.num_points), (s.num_curves, s.num_points))
+        self.assertEqual(p.terminations, s.terminations)
+
+    def test_time_surfaces_correspond_and_save_a_series(self):
+        fam = self.client.time_surfaces(GYRE, origin=(0.2, 0.2, 0.01), edge_p=(0.6, 0, 0),
+                                        edge_q=(0, 0.5, 0), res=(6, 4),
+                                        output_times=TimeRange(0, 6, 4), step=0.02)
+        self.assertEqual(fam.times, [0.0, 2.0, 4.0, 6.0])
+        self.assertEqual({m.num_points for m in fam.members}, {24})
+        self.assertTrue(all(m.alive + m.ended == 24 for m in fam.members))
+        pvd = fam.save(os.path.join(self.tmp.name, "ts"))
+        with open(pvd) as f:
+            text = f.read()
+        for k in range(4):
+            self.assertIn(f'file="ts_{k}.vtp"', text)
+            self.assertTrue(os.path.getsize(os.path.join(self.tmp.name, f"ts_{k}.vtp")) > 0)
+
+    def test_streaklines_timelines_streak_surface_in_a_session(self):
+        with self.client.session() as s:
+            sl = s.streaklines(GYRE, [(0.5, 0.5, 0.01)], TimeRange(0, 2, 5), [1, 2], step=0.02)
+            self.assertEqual([m.alive + m.ended for m in sl.members], [3, 5])
+            tl = s.timelines(GYRE, (0.1, 0.5, 0.01), (1.9, 0.5, 0.01), [0, 3], seed_points=30,
+                             step=0.02)
+            self.assertEqual(tl.members[0].num_points, 30)
+            ss = s.streak_surface(GYRE, (0.4, 0.3, 0.01), (0.4, 0.7, 0.01), TimeRange(0, 2, 3),
+                                  [2], seed_points=8, step=0.02)
+            self.assertEqual(ss.members[0].num_points, 24)
+            names = {o.name for o in s.objects()}
+            for m in sl.members + tl.members + ss.members:
+                self.assertIn(m.object, names)
+
+    def test_bad_times_name_the_field(self):
+        with self.assertRaises(clearflow.ClearFlowError) as e:
+            self.client.timelines(GYRE, (0.1, 0.5, 0.01), (1.9, 0.5, 0.01), [2, 1])
+        self.assertEqual(e.exception.code, Code.INVALID_ARGUMENT)
+        self.assertIn("output_times must increase", e.exception.message)
+        with self.assertRaises(clearflow.ClearFlowError) as e:
+            self.client.pathlines(GYRE, [(0.5, 0.5, 0.01)], seed_time=42)
+        self.assertIn("seed_time", e.exception.message)
+
+    def test_live_parameter_change_recomputes(self):
+        with self.client.session() as s:
+            rake = Live("rake", "streamlines", "builtin/abc", rake=((1, 1, 1), (4, 4, 4), 6),
+                        step=0.05, max_steps=200)
+            views = [View(live=[rake], items=[RenderItem("live/rake", color_by="speed")],
+                          width=160, height=120),
+                     View(camera={"azimuth": 80}),
+                     View(camera={"azimuth": 80},
+                          live=[rake.replace(rake=((2, 1, 1), (4, 5, 3), 12))])]
+            try:
+                list(s.interact(views[:1]))  # a stream of one request: can the server draw?
+            except clearflow.ClearFlowError as error:
+                if error.code == Code.UNAVAILABLE:
+                    self.skipTest(f"no EGL renderer: {error.message}")
+                raise
+            # Requests may be coalesced (latest wins); the changes they carried are not lost.
+            frames = list(s.interact(views))
+            answered = {f.request_id: f for f in frames}
+            self.assertEqual(max(answered), 3)
+            self.assertIn("rake", frames[0].recomputed)
+            self.assertGreater(frames[0].compute_seconds, 0)
+            self.assertIn("rake", frames[-1].recomputed)
+            self.assertGreater(frames[-1].compute_seconds, 0)
+
+
+if __name__ == "__main__":
+    unittest.main(argv=sys.argv[:1], verbosity=2)
