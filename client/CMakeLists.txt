@@ -10,7 +10,8 @@ target_link_libraries(clearflow_client PUBLIC clearflow::proto absl::status absl
 
 add_executable(clearflow cpp/main.cc cpp/cli/cli_context.cc cpp/cli/dataset_verbs.cc
                cpp/cli/integral_verbs.cc cpp/cli/session_verbs.cc
-               cpp/cli/interactive_verbs.cc)
+               cpp/cli/interactive_verbs.cc
+               cpp/cli/operation_verbs.cc)
 target_link_libraries(clearflow PRIVATE clearflow::client CLI11::CLI11 nlohmann_json::nlohmann_json
                       absl::strings
                       clearflow::warnings)

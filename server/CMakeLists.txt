@@ -3,24 +3,33 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
   add_subdirectory(render)
 endif()
 find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(Boost 1.74 REQUIRED CONFIG)
+find_package(Threads REQUIRED)
 
 add_library(clearflow_server_core STATIC
   dataset/dataset_name.cc
   dataset/dataset_registry.cc
+  log/log.cc
   service/clearflow_service.cc
   service/field_export.cc
   service/import_handler.cc
   service/integral_handlers.cc
   service/interact_handler.cc
+  service/operation_handlers.cc
+  service/operation_registry.cc
   service/proto_convert.cc
   service/render_handler.cc
   service/scene_builder.cc
+  service/serve.cc
   service/session_handlers.cc
-  session/session_store.cc)
+  session/session_store.cc
+  service/worker_pool.cc)
 add_library(clearflow::server_core ALIAS clearflow_server_core)
 target_include_directories(clearflow_server_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(clearflow_server_core PUBLIC clearflow::field clearflow::io clearflow::derived
                       clearflow::analytic clearflow::integrate clearflow::surface clearflow::render clearflow::proto
+                      nlohmann_json::nlohmann_json Boost::headers Threads::Threads
                       PRIVATE clearflow::warnings)
 
 add_executable(clearflow-server main.cc)

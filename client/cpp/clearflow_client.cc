@@ -2,7 +2,85 @@
 
 #include <grpcpp/grpcpp.h>
 
+#include <condition_variable>
+#include <mutex>
+#include <random>
+#include <thread>
+
 namespace clearflow::client {
+namespace {
+
+std::string NewRequestId() {
+  static std::mutex mutex;
+  static std::mt19937_64 rng(std::random_device{}());
+  std::lock_guard<std::mutex> lock(mutex);
+  char id[24];
+  std::snprintf(id, sizeof id, "cli-%016llx", static_cast<unsigned long long>(rng()));
+  return id;
+}
+
+// Follows one request's progress from a second stream while the request runs. The watch may
+// reach the server before the request does (NOT_FOUND): it retries until the request is over.
+class ProgressFollower {
+ public:
+  ProgressFollower(v1::ClearFlowService::Stub& stub, std::string id,
+                   ClearFlowClient::ProgressCallback callback)
+      : stub_(stub), id_(std::move(id)), callback_(std::move(callback)) {
+    thread_ = std::thread([this] { Follow(); });
+  }
+  // The request returned: give the final update a moment to arrive, then stop watching.
+  ~ProgressFollower() {
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      request_done_ = true;
+      cv_.notify_all();
+      if (!cv_.wait_for(lock, std::chrono::seconds(2), [&] { return finished_; }) && context_)
+        context_->TryCancel();
+    }
+    thread_.join();
+  }
+
+ private:
+  void Follow() {
+    v1::WatchOperationRequest request;
+    request.set_request_id(id_);
+    while (true) {
+      grpc::ClientContext context;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        context_ = &context;
+      }
+      auto reader = stub_.WatchOperation(&context, request);
+      v1::OperationProgress progress;
+      bool done = false;
+      while (reader->Read(&progress)) {
+        callback_(progress);
+        done = done || progress.done();
+      }
+      const grpc::Status status = reader->Finish();
+      std::unique_lock<std::mutex> lock(mutex_);
+      context_ = nullptr;
+      if (done || status.error_code() != grpc::StatusCode::NOT_FOUND || request_done_) break;
+      cv_.wait_for(lock, std::chrono::milliseconds(20), [&] { return request_done_; });
+      if (request_done_) break;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    finished_ = true;
+    cv_.notify_all();
+  }
+
+  v1::ClearFlowService::Stub& stub_;
+  const std::string id_;
+  const ClearFlowClient::ProgressCallback callback_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  grpc::ClientContext* context_ = nullptr;
+  bool request_done_ = false;
+  bool finished_ = false;
+  std::thread thread_;
+};
+
+}  // namespace
 
 absl::Status FromGrpcStatus(const grpc::Status& status) {
   if (status.ok()) return absl::OkStatus();
@@ -21,6 +99,34 @@ std::unique_ptr<grpc::ClientContext> ClearFlowClient::NewContext() const {
   auto context = std::make_unique<grpc::ClientContext>();
   context->set_deadline(std::chrono::system_clock::now() + deadline_);
   return context;
+}
+
+std::shared_ptr<void> ClearFlowClient::FollowProgress(grpc::ClientContext& context) {
+  if (request_id_.empty() && !progress_) return nullptr;
+  std::string id = request_id_.empty() ? NewRequestId() : request_id_;
+  context.AddMetadata("x-request-id", id);
+  if (!progress_) return nullptr;
+  return std::make_shared<ProgressFollower>(*stub_, std::move(id), progress_);
+}
+
+absl::Status ClearFlowClient::WatchOperation(const std::string& request_id,
+                                             const ProgressCallback& callback) {
+  grpc::ClientContext context;  // no deadline: a watch lasts as long as the request
+  v1::WatchOperationRequest request;
+  request.set_request_id(request_id);
+  auto reader = stub_->WatchOperation(&context, request);
+  v1::OperationProgress progress;
+  while (reader->Read(&progress))
+    if (callback) callback(progress);
+  return FromGrpcStatus(reader->Finish());
+}
+
+absl::StatusOr<v1::OperationProgress> ClearFlowClient::CancelOperation(
+    const std::string& request_id) {
+  v1::CancelOperationRequest request;
+  request.set_request_id(request_id);
+  return Unary<v1::CancelOperationRequest, v1::OperationProgress>(
+      &v1::ClearFlowService::Stub::CancelOperation, request);
 }
 
 absl::StatusOr<v1::ListDatasetsResponse> ClearFlowClient::ListDatasets() {
@@ -51,6 +157,7 @@ absl::StatusOr<std::string> ClearFlowClient::ReadChunks(
         grpc::ClientContext*, const Request&),
     const Request& request) {
   auto context = NewContext();
+  std::shared_ptr<void> progress = FollowProgress(*context);
   auto reader = (stub_.get()->*method)(context.get(), request);
   std::string bytes;
   v1::FileChunk chunk;
@@ -59,6 +166,7 @@ absl::StatusOr<std::string> ClearFlowClient::ReadChunks(
     bytes += chunk.data();
   }
   const grpc::Status s = reader->Finish();
+  progress.reset();
   if (!s.ok()) return FromGrpcStatus(s);
   return bytes;
 }

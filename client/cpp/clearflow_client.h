@@ -3,6 +3,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -47,6 +48,21 @@ class ClearFlowClient {
   explicit ClearFlowClient(const std::string& target,
                            std::chrono::milliseconds deadline = std::chrono::minutes(10));
 
+  // Progress of a request on the server (see WatchOperation in the proto).
+  using ProgressCallback = std::function<void(const v1::OperationProgress&)>;
+  // With a callback set, every call below carries a fresh x-request-id and a second stream
+  // follows its progress while it runs, calling `callback` (on another thread, one call at a
+  // time) with each update; the last has done = true. An empty callback turns it off.
+  void SetProgressCallback(ProgressCallback callback) { progress_ = std::move(callback); }
+  // Every call carries this x-request-id (instead of a fresh one), so another client can
+  // watch or cancel it by a name chosen in advance. Calls must then not overlap. "" = fresh.
+  void SetRequestId(std::string request_id) { request_id_ = std::move(request_id); }
+  // Follows the request with that id until it is done, calling `callback` with each update;
+  // NOT_FOUND for an unknown id.
+  absl::Status WatchOperation(const std::string& request_id, const ProgressCallback& callback);
+  // Asks the request with that id to stop; returns its progress when asked.
+  absl::StatusOr<v1::OperationProgress> CancelOperation(const std::string& request_id);
+
   absl::StatusOr<v1::ListDatasetsResponse> ListDatasets();
   absl::StatusOr<v1::Dataset> GetDataset(const std::string& name);
   absl::StatusOr<v1::AttributeStats> ComputeAttributeStats(const std::string& dataset,
@@ -73,12 +89,18 @@ class ClearFlowClient {
 
  private:
   std::unique_ptr<grpc::ClientContext> NewContext() const;
+  // Tags `context` with the x-request-id (set or fresh) when one is wanted, and with a progress
+  // callback follows it from a second stream until the returned handle is destroyed (after
+  // the call returned); else returns null.
+  std::shared_ptr<void> FollowProgress(grpc::ClientContext& context);
   // One unary call: fresh context with the deadline, status converted.
   template <typename Request, typename Response, typename Method>
   absl::StatusOr<Response> Unary(Method method, const Request& request) {
     Response response;
     auto context = NewContext();
+    std::shared_ptr<void> progress = FollowProgress(*context);
     const grpc::Status s = (stub_.get()->*method)(context.get(), request, &response);
+    progress.reset();
     if (!s.ok()) return FromGrpcStatus(s);
     return response;
   }
@@ -91,6 +113,8 @@ class ClearFlowClient {
   std::shared_ptr<grpc::Channel> channel_;
   std::unique_ptr<v1::ClearFlowService::Stub> stub_;
   std::chrono::milliseconds deadline_;
+  ProgressCallback progress_;
+  std::string request_id_;
 };
 
 

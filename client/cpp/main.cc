@@ -15,11 +15,13 @@ int main(int argc, char** argv) {
   CliContext context;
   app.add_option("--server", context.server, "server address HOST:PORT")->capture_default_str();
   app.add_flag("--json", context.json_output, "print results as JSON on stdout");
+  AddGlobalOperationFlags(app, context);
   std::vector<Verb> verbs;
   AddDatasetVerbs(app, context, verbs);
   AddIntegralVerbs(app, context, verbs);
   AddSessionVerbs(app, context, verbs);
   AddInteractiveVerbs(app, context, verbs);
+  AddOperationVerbs(app, context, verbs);
   CLI11_PARSE(app, argc, argv);
   for (const Verb& verb : verbs)
     if (verb.command->parsed()) return verb.run();

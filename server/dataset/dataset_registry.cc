@@ -106,6 +106,16 @@ absl::StatusOr<std::shared_ptr<const field::TimeSeries>> DatasetRegistry::Open(
   return std::shared_ptr<const field::TimeSeries>(*series);
 }
 
+namespace {
+
+size_t AttributeBytes(derived::Attribute attribute, int64_t points) {
+  return size_t(points) * size_t(int(derived::AttributeKind(attribute))) * sizeof(float);
+}
+
+constexpr double kMiB = 1024.0 * 1024.0;
+
+}  // namespace
+
 absl::StatusOr<std::shared_ptr<derived::DerivedFields>> DatasetRegistry::Derived(
     absl::string_view name, size_t step) {
   auto series = Open(name);
@@ -124,11 +134,79 @@ absl::StatusOr<std::shared_ptr<derived::DerivedFields>> DatasetRegistry::Derived
                                               "' has ", (*series)->NumSteps(), " steps"));
   auto snapshot = (*series)->Load(step);
   if (!snapshot.ok()) return snapshot.status();
+  const size_t bytes = field::SnapshotBytes(**snapshot);
+  if (bytes > options_.derived_cache_bytes)
+    return absl::ResourceExhaustedError(absl::StrCat(
+        "step ", step, " of '", name, "' holds ", bytes / kMiB,
+        " MiB, more than the whole derived-data cache of ", options_.derived_cache_bytes / kMiB,
+        " MiB (--cache-mb)"));
   auto fields = std::make_shared<derived::DerivedFields>(*snapshot);
   std::lock_guard<std::mutex> lock(mutex_);
-  derived_.push_front({std::string(name), step, *series, fields});
-  while (derived_.size() > options_.derived_cache_entries) derived_.pop_back();
+  // Another request may have loaded the same step meanwhile: share its entry.
+  for (auto it = derived_.begin(); it != derived_.end(); ++it) {
+    if (it->name == name && it->step == step && it->series == *series) {
+      derived_.splice(derived_.begin(), derived_, it);
+      return derived_.front().fields;
+    }
+  }
+  derived_.push_front({std::string(name), step, *series, fields, bytes, {}});
+  derived_bytes_ += bytes;
+  EvictLocked(&derived_.front());
   return fields;
+}
+
+absl::StatusOr<std::shared_ptr<const field::PointArray>> DatasetRegistry::Attribute(
+    const std::shared_ptr<derived::DerivedFields>& fields, derived::Attribute attribute) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = std::find_if(derived_.begin(), derived_.end(),
+                           [&](const DerivedEntry& e) { return e.fields == fields; });
+    // An evicted entry (still used by this request) is no longer charged: nothing to do.
+    if (it != derived_.end()) {
+      const int64_t points = fields->snapshot()->grid.NumPoints();
+      size_t extra = 0;
+      const size_t a = size_t(attribute), g = size_t(derived::Attribute::kGradient);
+      if (!it->charged[a]) extra += AttributeBytes(attribute, points);
+      if (a != g && !it->charged[g])
+        extra += AttributeBytes(derived::Attribute::kGradient, points);
+      if (extra > 0) {
+        if (it->bytes + extra > options_.derived_cache_bytes)
+          return absl::ResourceExhaustedError(absl::StrCat(
+              "attribute '", std::string(derived::AttributeName(attribute)), "' of '", it->name, "' step ",
+              it->step, " would bring its cached data to ", (it->bytes + extra) / kMiB,
+              " MiB, more than the whole derived-data cache of ",
+              options_.derived_cache_bytes / kMiB, " MiB (--cache-mb)"));
+        // Charged before computing, so concurrent requests see the budget taken.
+        it->charged[a] = true;
+        it->charged[g] = true;
+        it->bytes += extra;
+        derived_bytes_ += extra;
+        derived_.splice(derived_.begin(), derived_, it);
+        EvictLocked(&derived_.front());
+      }
+    }
+  }
+  return fields->Get(attribute);
+}
+
+void DatasetRegistry::EvictLocked(const DerivedEntry* keep) {
+  auto it = derived_.end();
+  while (derived_bytes_ > options_.derived_cache_bytes && it != derived_.begin()) {
+    --it;
+    if (&*it == keep) continue;
+    derived_bytes_ -= it->bytes;
+    it = derived_.erase(it);
+  }
+}
+
+size_t DatasetRegistry::CachedBytes() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return derived_bytes_;
+}
+
+size_t DatasetRegistry::CachedEntries() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return derived_.size();
 }
 
 }  // namespace clearflow::server

@@ -1,7 +1,9 @@
 // Name -> dataset: the embedded analytic flows ("builtin/NAME") and the supported files under
-// the data root. Opened datasets and their derived fields are cached and shared between calls.
+// the data root. Opened datasets and their derived fields are cached and shared between calls;
+// the derived fields live in a least-recently-used cache bounded in bytes.
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
@@ -10,10 +12,10 @@
 #include <memory>
 #include <mutex>
 #include <string>
-#include "absl/strings/string_view.h"
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "common/derived/derived_fields.h"
 #include "common/field/time_series.h"
 
@@ -31,7 +33,10 @@ class DatasetRegistry {
   struct Options {
     std::filesystem::path data_root;           // empty: embedded datasets only
     size_t step_cache_bytes = size_t{2} << 30;  // per time series, for lazily loaded steps
-    size_t derived_cache_entries = 4;           // (dataset, step) pairs with derived fields kept
+    // Bytes of snapshots plus derived arrays kept for recently used (dataset, step) pairs;
+    // least recently used pairs go first. Entries still in use by a request stay alive
+    // (shared_ptr) after eviction and are freed when that request ends.
+    size_t derived_cache_bytes = size_t{2} << 30;
   };
   explicit DatasetRegistry(Options options);
 
@@ -45,8 +50,21 @@ class DatasetRegistry {
   absl::StatusOr<std::string> Format(absl::string_view name) const;
 
   // Derived fields of one time step, cached for the most recently used steps.
+  // ResourceExhausted naming the budget when the step alone is bigger than the whole cache.
   absl::StatusOr<std::shared_ptr<derived::DerivedFields>> Derived(absl::string_view name,
                                                                   size_t step);
+
+  // fields->Get(attribute), with the array (and the velocity gradient it is derived from)
+  // charged to the cache entry of `fields` the first time, so the byte budget sees it; may
+  // evict other entries. ResourceExhausted, before anything is computed, when the entry would
+  // outgrow the whole budget. Use this rather than fields->Get for anything computed on
+  // demand.
+  absl::StatusOr<std::shared_ptr<const field::PointArray>> Attribute(
+      const std::shared_ptr<derived::DerivedFields>& fields, derived::Attribute attribute);
+
+  // Bytes charged to the cache now, and entries in it (for tests and logs).
+  size_t CachedBytes() const;
+  size_t CachedEntries() const;
 
   const Options& options() const { return options_; }
 
@@ -60,10 +78,15 @@ class DatasetRegistry {
     size_t step;
     std::shared_ptr<const field::TimeSeries> series;  // to notice a re-opened dataset
     std::shared_ptr<derived::DerivedFields> fields;
+    size_t bytes = 0;  // snapshot + charged attributes
+    std::array<bool, derived::kNumAttributes> charged{};
   };
+  // Drops least recently used entries (never `keep`) until the total fits the budget.
+  void EvictLocked(const DerivedEntry* keep);
 
   Options options_;
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
+  size_t derived_bytes_ = 0;
   std::map<std::string, OpenEntry, std::less<>> open_;
   std::list<DerivedEntry> derived_;  // front = most recently used
 };

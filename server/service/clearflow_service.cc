@@ -58,10 +58,10 @@ void ArrayRange(const field::Snapshot& snapshot, const field::PointArray& array,
 
 }  // namespace
 
-grpc::Status ClearFlowServiceImpl::ListDatasets(grpc::ServerContext*,
+grpc::Status ClearFlowServiceImpl::ListDatasets(grpc::ServerContext* context,
                                                 const v1::ListDatasetsRequest*,
                                                 v1::ListDatasetsResponse* response) {
-  return Guarded("ListDatasets", [&]() -> absl::Status {
+  return Serve(context, {"ListDatasets", "", ""}, response, [&](Call&) -> absl::Status {
     for (const DatasetEntry& e : registry_.List()) {
       v1::DatasetSummary* s = response->add_datasets();
       s->set_name(e.name);
@@ -73,17 +73,20 @@ grpc::Status ClearFlowServiceImpl::ListDatasets(grpc::ServerContext*,
   });
 }
 
-grpc::Status ClearFlowServiceImpl::GetDataset(grpc::ServerContext*,
+grpc::Status ClearFlowServiceImpl::GetDataset(grpc::ServerContext* context,
                                               const v1::GetDatasetRequest* request,
                                               v1::Dataset* response) {
-  return Guarded("GetDataset", [&] { return HandleGetDataset(*request, *response); });
+  return Serve(context, {"GetDataset", "", request->name()}, response,
+               [&](Call& call) { return HandleGetDataset(*request, *response, &call); });
 }
 
 absl::Status ClearFlowServiceImpl::HandleGetDataset(const v1::GetDatasetRequest& request,
-                                                    v1::Dataset& response) {
+                                                    v1::Dataset& response, Call* call) {
+  RETURN_IF_ERROR(Stage(call, "load", 0, 0.9));
   ASSIGN_OR_RETURN(auto series, registry_.Open(request.name()));
   ASSIGN_OR_RETURN(std::string format, registry_.Format(request.name()));
   ASSIGN_OR_RETURN(auto first, series->Load(0));
+  RETURN_IF_ERROR(Stage(call, "describe", 0.9, 1));
   const field::UniformGrid& grid = first->grid;
   response.set_name(request.name());
   response.set_format(format);
@@ -123,13 +126,14 @@ absl::Status ClearFlowServiceImpl::HandleGetDataset(const v1::GetDatasetRequest&
 }
 
 grpc::Status ClearFlowServiceImpl::ComputeAttributeStats(
-    grpc::ServerContext*, const v1::ComputeAttributeStatsRequest* request,
+    grpc::ServerContext* context, const v1::ComputeAttributeStatsRequest* request,
     v1::AttributeStats* response) {
-  return Guarded("ComputeAttributeStats", [&] { return HandleStats(*request, *response); });
+  return Serve(context, {"ComputeAttributeStats", "", request->dataset()}, response,
+               [&](Call& call) { return HandleStats(*request, *response, &call); });
 }
 
 absl::Status ClearFlowServiceImpl::HandleStats(const v1::ComputeAttributeStatsRequest& request,
-                                               v1::AttributeStats& response) {
+                                               v1::AttributeStats& response, Call* call) {
   if (request.attribute().empty())
     return absl::InvalidArgumentError("attribute is required (e.g. 'q')");
   ASSIGN_OR_RETURN(derived::Attribute attribute, derived::AttributeFromName(request.attribute()));
@@ -137,8 +141,11 @@ absl::Status ClearFlowServiceImpl::HandleStats(const v1::ComputeAttributeStatsRe
     return absl::InvalidArgumentError(absl::StrCat(
         "attribute '", request.attribute(), "' is not a scalar; statistics need a scalar"));
   const auto start = std::chrono::steady_clock::now();
+  RETURN_IF_ERROR(Stage(call, "load", 0, 0.3));
   ASSIGN_OR_RETURN(auto fields, registry_.Derived(request.dataset(), request.step()));
-  ASSIGN_OR_RETURN(auto values, fields->Get(attribute));
+  RETURN_IF_ERROR(Stage(call, "derive", 0.3, 0.9));
+  ASSIGN_OR_RETURN(auto values, registry_.Attribute(fields, attribute));
+  RETURN_IF_ERROR(Stage(call, "stats", 0.9, 1));
   const field::Snapshot& snapshot = *fields->snapshot();
   const derived::ScalarStats stats = derived::ComputeScalarStats(*values, snapshot.valid);
   const double seconds =

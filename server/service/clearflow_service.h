@@ -2,9 +2,14 @@
 // and results back into messages. No algorithm lives here.
 #pragma once
 
+#include <functional>
+
 #include "clearflow/v1/clearflow_service.grpc.pb.h"
 #include "server/dataset/dataset_registry.h"
 #include "server/render/render_thread.h"
+#include "server/service/call.h"
+#include "server/service/operation_registry.h"
+#include "server/service/worker_pool.h"
 #include "server/session/session_store.h"
 
 namespace clearflow::server {
@@ -14,11 +19,12 @@ class ClearFlowServiceImpl final
     : public v1::ClearFlowService::WithCallbackMethod_Interact<v1::ClearFlowService::Service> {
  public:
   // `renderer` may be null (no EGL on this machine): Render then answers UNAVAILABLE with
-  // `renderer_error`.
-  ClearFlowServiceImpl(DatasetRegistry& registry, SessionStore& sessions,
+  // `renderer_error`. Compute and render jobs run on `pool`.
+  ClearFlowServiceImpl(DatasetRegistry& registry, SessionStore& sessions, WorkerPool& pool,
                        render::RenderThread* renderer, std::string renderer_error = "")
       : registry_(registry),
         sessions_(sessions),
+        pool_(pool),
         renderer_(renderer),
         renderer_error_(std::move(renderer_error)) {}
 
@@ -59,18 +65,44 @@ class ClearFlowServiceImpl final
   // import_handler.cc
   grpc::Status ImportObject(grpc::ServerContext* context, const v1::ImportObjectRequest* request,
                             v1::ObjectInfo* response) override;
+  // operation_handlers.cc. Served on gRPC's threads, not the pool: a watcher must not wait
+  // behind the job it watches.
+  grpc::Status WatchOperation(grpc::ServerContext* context,
+                              const v1::WatchOperationRequest* request,
+                              grpc::ServerWriter<v1::OperationProgress>* writer) override;
+  grpc::Status CancelOperation(grpc::ServerContext* context,
+                               const v1::CancelOperationRequest* request,
+                               v1::OperationProgress* response) override;
+
+  OperationRegistry& operations() { return operations_; }
 
  private:
-  absl::Status HandleGetDataset(const v1::GetDatasetRequest& request, v1::Dataset& response);
+  // Runs one request (serve.cc): takes or makes its x-request-id, registers it for
+  // WatchOperation/CancelOperation, runs `handler` on the pool (on the session's strand when
+  // labels.session is set) with a Call whose control() is cancelled when the client cancels,
+  // disconnects or passes its deadline, turns exceptions into statuses, and writes the
+  // request's log line. `response` (null for streams) is measured for bytes_out.
+  // Family and other long handlers use it as
+  //   return Serve(context, {"ComputeX", request->session(), request->dataset()}, response,
+  //                [&](Call& call) { return HandleX(*request, *response, call.control()); });
+  grpc::Status Serve(grpc::ServerContext* context, const CallLabels& labels,
+                     const google::protobuf::Message* response,
+                     const std::function<absl::Status(Call&)>& handler);
+  absl::Status HandleGetDataset(const v1::GetDatasetRequest& request, v1::Dataset& response,
+                                Call* call = nullptr);
   absl::Status HandleStats(const v1::ComputeAttributeStatsRequest& request,
-                           v1::AttributeStats& response);
+                           v1::AttributeStats& response, Call* call = nullptr);
   absl::Status HandleExportField(const v1::ExportFieldRequest& request,
-                                 grpc::ServerWriter<v1::FileChunk>& writer);
+                                 grpc::ServerWriter<v1::FileChunk>& writer,
+                                 Call* call = nullptr);
   absl::Status HandleStreamlines(const v1::ComputeStreamlinesRequest& request,
-                                 v1::ComputeStreamlinesResponse& response);
+                                 v1::ComputeStreamlinesResponse& response,
+                                 Call* call = nullptr);
   absl::Status HandleStreamSurface(const v1::ComputeStreamSurfaceRequest& request,
-                                   v1::ComputeStreamSurfaceResponse& response);
-  absl::Status HandleRender(const v1::RenderRequest& request, v1::RenderResponse& response);
+                                   v1::ComputeStreamSurfaceResponse& response,
+                                   Call* call = nullptr);
+  absl::Status HandleRender(const v1::RenderRequest& request, v1::RenderResponse& response,
+                            Call* call = nullptr);
   // Keeps `geometry` in `session` when the request named one; returns the object name ("" when
   // no session was named).
   absl::StatusOr<std::string> MaybeStore(const std::string& session, const char* kind,
@@ -78,6 +110,8 @@ class ClearFlowServiceImpl final
 
   DatasetRegistry& registry_;
   SessionStore& sessions_;
+  WorkerPool& pool_;
+  OperationRegistry operations_;
   render::RenderThread* renderer_;
   std::string renderer_error_;
 };

@@ -15,10 +15,11 @@ constexpr size_t kMaxImportBytes = size_t{60} << 20;
 
 }  // namespace
 
-grpc::Status ClearFlowServiceImpl::ImportObject(grpc::ServerContext*,
+grpc::Status ClearFlowServiceImpl::ImportObject(grpc::ServerContext* context,
                                                 const v1::ImportObjectRequest* request,
                                                 v1::ObjectInfo* response) {
-  return Guarded("ImportObject", [&]() -> absl::Status {
+  return Serve(context, {"ImportObject", request->session(), request->dataset()}, response,
+               [&](Call&) -> absl::Status {
     RETURN_IF_ERROR(sessions_.Get(request->session()).status());
     if (request->vtp().empty()) return absl::InvalidArgumentError("vtp is empty");
     if (request->vtp().size() > kMaxImportBytes)

@@ -23,8 +23,10 @@ double SecondsSince(Clock::time_point start) {
 }
 
 // Derived attributes to sample along curves or surfaces; `keep` holds the arrays alive.
+// Computed through the registry, so their bytes count against the cache budget.
 absl::Status ResolveAttributes(const google::protobuf::RepeatedPtrField<std::string>& names,
-                               const derived::DerivedFields& fields,
+                               DatasetRegistry& registry,
+                               const std::shared_ptr<derived::DerivedFields>& fields,
                                std::vector<std::shared_ptr<const field::PointArray>>& keep,
                                std::vector<integrate::AttributeSpec>& specs) {
   for (int i = 0; i < names.size(); ++i) {
@@ -32,7 +34,7 @@ absl::Status ResolveAttributes(const google::protobuf::RepeatedPtrField<std::str
     if (!attribute.ok())
       return absl::Status(attribute.status().code(),
                           absl::StrCat("attributes[", i, "]: ", attribute.status().message()));
-    ASSIGN_OR_RETURN(auto array, fields.Get(*attribute));
+    ASSIGN_OR_RETURN(auto array, registry.Attribute(fields, *attribute));
     keep.push_back(array);
     specs.push_back({names[i], array.get()});
   }
@@ -42,13 +44,15 @@ absl::Status ResolveAttributes(const google::protobuf::RepeatedPtrField<std::str
 }  // namespace
 
 grpc::Status ClearFlowServiceImpl::ComputeStreamlines(
-    grpc::ServerContext*, const v1::ComputeStreamlinesRequest* request,
+    grpc::ServerContext* context, const v1::ComputeStreamlinesRequest* request,
     v1::ComputeStreamlinesResponse* response) {
-  return Guarded("ComputeStreamlines", [&] { return HandleStreamlines(*request, *response); });
+  return Serve(context, {"ComputeStreamlines", request->session(), request->dataset()}, response,
+               [&](Call& call) { return HandleStreamlines(*request, *response, &call); });
 }
 
 absl::Status ClearFlowServiceImpl::HandleStreamlines(const v1::ComputeStreamlinesRequest& request,
-                                                     v1::ComputeStreamlinesResponse& response) {
+                                                     v1::ComputeStreamlinesResponse& response,
+                                                     Call* call) {
   const auto start = Clock::now();
   if (request.seeds_size() == 0)
     return absl::InvalidArgumentError("seeds must hold at least 1 point");
@@ -64,16 +68,19 @@ absl::Status ClearFlowServiceImpl::HandleStreamlines(const v1::ComputeStreamline
   }
   ASSIGN_OR_RETURN(integrate::CurveParams params, FromProto(request.params()));
   if (!request.session().empty()) RETURN_IF_ERROR(sessions_.Get(request.session()).status());
+  RETURN_IF_ERROR(Stage(call, "load", 0, 0.05));
   ASSIGN_OR_RETURN(auto fields, registry_.Derived(request.dataset(), request.step()));
   ASSIGN_OR_RETURN(auto source, integrate::SteadyVelocitySource::Make(fields->snapshot()));
+  RETURN_IF_ERROR(Stage(call, "derive", 0.05, 0.1));
   std::vector<std::shared_ptr<const field::PointArray>> keep;
   std::vector<integrate::AttributeSpec> specs;
-  RETURN_IF_ERROR(ResolveAttributes(request.attributes(), *fields, keep, specs));
+  RETURN_IF_ERROR(ResolveAttributes(request.attributes(), registry_, fields, keep, specs));
   params.seed_time = fields->snapshot()->time;
+  RETURN_IF_ERROR(Stage(call, "trace", 0.1, 0.85));
   // Straight to PolyData (no CurveSet copy); its cell arrays "termination_backward" and
   // "termination" hold every curve's Termination values.
-  ASSIGN_OR_RETURN(mesh::PolyData poly,
-                   integrate::TraceStreamlinesToPolyData(source, seeds, params, specs));
+  ASSIGN_OR_RETURN(mesh::PolyData poly, integrate::TraceStreamlinesToPolyData(
+                                            source, seeds, params, specs, ControlOf(call)));
   std::map<std::string, uint64_t> terminations;
   for (const mesh::DataArray& a : poly.cell_data) {
     if (a.name != "termination" && a.name != "termination_backward") continue;
@@ -85,7 +92,9 @@ absl::Status ClearFlowServiceImpl::HandleStreamlines(const v1::ComputeStreamline
   }
   const uint64_t num_curves = uint64_t(poly.NumLines());
   const uint64_t num_points = uint64_t(poly.NumPoints());
+  RETURN_IF_ERROR(Stage(call, "encode", 0.85, 0.97));
   if (request.session().empty() || !request.omit_geometry()) response.set_vtp(io::VtpBytes(poly));
+  RETURN_IF_ERROR(Stage(call, "store", 0.97, 1));
   ASSIGN_OR_RETURN(std::string object, MaybeStore(request.session(), "streamlines",
                                                   request.dataset(), std::move(poly)));
   response.set_object(object);
@@ -101,14 +110,16 @@ absl::Status ClearFlowServiceImpl::HandleStreamlines(const v1::ComputeStreamline
 }
 
 grpc::Status ClearFlowServiceImpl::ComputeStreamSurface(
-    grpc::ServerContext*, const v1::ComputeStreamSurfaceRequest* request,
+    grpc::ServerContext* context, const v1::ComputeStreamSurfaceRequest* request,
     v1::ComputeStreamSurfaceResponse* response) {
-  return Guarded("ComputeStreamSurface",
-                 [&] { return HandleStreamSurface(*request, *response); });
+  return Serve(context, {"ComputeStreamSurface", request->session(), request->dataset()},
+               response,
+               [&](Call& call) { return HandleStreamSurface(*request, *response, &call); });
 }
 
 absl::Status ClearFlowServiceImpl::HandleStreamSurface(
-    const v1::ComputeStreamSurfaceRequest& request, v1::ComputeStreamSurfaceResponse& response) {
+    const v1::ComputeStreamSurfaceRequest& request, v1::ComputeStreamSurfaceResponse& response,
+    Call* call) {
   const auto start = Clock::now();
   ASSIGN_OR_RETURN(math::Vec3 a, FromProto(request.seed_start(), "seed_start"));
   ASSIGN_OR_RETURN(math::Vec3 b, FromProto(request.seed_end(), "seed_end"));
@@ -153,18 +164,23 @@ absl::Status ClearFlowServiceImpl::HandleStreamSurface(
   RETURN_IF_ERROR(params.Validate());
   if (!request.session().empty()) RETURN_IF_ERROR(sessions_.Get(request.session()).status());
 
+  RETURN_IF_ERROR(Stage(call, "load", 0, 0.05));
   ASSIGN_OR_RETURN(auto fields, registry_.Derived(request.dataset(), request.step()));
   ASSIGN_OR_RETURN(auto source, integrate::SteadyVelocitySource::Make(fields->snapshot()));
   params.seed_time = fields->snapshot()->time;
+  RETURN_IF_ERROR(Stage(call, "derive", 0.05, 0.1));
   std::vector<std::shared_ptr<const field::PointArray>> keep;
   std::vector<integrate::AttributeSpec> specs;
-  RETURN_IF_ERROR(ResolveAttributes(request.attributes(), *fields, keep, specs));
+  RETURN_IF_ERROR(ResolveAttributes(request.attributes(), registry_, fields, keep, specs));
+  RETURN_IF_ERROR(Stage(call, "advance fronts", 0.1, 0.85));
   ASSIGN_OR_RETURN(surface::IntegralSurface result,
-                   surface::StreamSurface(source, curve, params, specs));
+                   surface::StreamSurface(source, curve, params, specs, ControlOf(call)));
+  RETURN_IF_ERROR(Stage(call, "encode", 0.85, 0.97));
   const surface::MeshQuality quality =
       surface::ComputeQuality(result.mesh, params.max_edge_length);
   if (request.session().empty() || !request.omit_geometry())
     response.set_vtp(io::VtpBytes(result.mesh));
+  RETURN_IF_ERROR(Stage(call, "store", 0.97, 1));
   response.set_num_vertices(uint64_t(result.mesh.NumPoints()));
   response.set_num_triangles(result.mesh.triangles.size());
   ASSIGN_OR_RETURN(std::string object, MaybeStore(request.session(), "stream_surface",

@@ -21,13 +21,15 @@ struct RenderJobResult {
 
 }  // namespace
 
-grpc::Status ClearFlowServiceImpl::Render(grpc::ServerContext*, const v1::RenderRequest* request,
+grpc::Status ClearFlowServiceImpl::Render(grpc::ServerContext* context,
+                                          const v1::RenderRequest* request,
                                           v1::RenderResponse* response) {
-  return Guarded("Render", [&] { return HandleRender(*request, *response); });
+  return Serve(context, {"Render", request->session(), ""}, response,
+               [&](Call& call) { return HandleRender(*request, *response, &call); });
 }
 
 absl::Status ClearFlowServiceImpl::HandleRender(const v1::RenderRequest& request,
-                                                v1::RenderResponse& response) {
+                                                v1::RenderResponse& response, Call* call) {
   if (!renderer_)
     return absl::UnavailableError(absl::StrCat("this server has no EGL renderer: ",
                                                renderer_error_));
@@ -39,6 +41,7 @@ absl::Status ClearFlowServiceImpl::HandleRender(const v1::RenderRequest& request
     return absl::InvalidArgumentError(
         absl::StrCat("png_level must be in [0, 9], got ", request.png_level()));
 
+  RETURN_IF_ERROR(Stage(call, "scene", 0, 0.2));
   ASSIGN_OR_RETURN(render::Scene scene, BuildScene(sessions_, request.session(), request.items()));
   ASSIGN_OR_RETURN(render::Camera camera, BuildCamera(request.camera(), render::SceneBounds(scene),
                                                       width, height));
@@ -49,6 +52,7 @@ absl::Status ClearFlowServiceImpl::HandleRender(const v1::RenderRequest& request
   std::vector<std::pair<int, int>> picks;
   for (const v1::Pixel& p : request.pick()) picks.emplace_back(int(p.x()), int(p.y()));
 
+  RETURN_IF_ERROR(Stage(call, "render", 0.2, 0.8));
   const auto start = Clock::now();
   std::future<RenderJobResult> job =
       renderer_->Post([&scene, &camera, &settings, &picks](render::Renderer& r) {
@@ -60,6 +64,7 @@ absl::Status ClearFlowServiceImpl::HandleRender(const v1::RenderRequest& request
   RenderJobResult result = job.get();
   const double render_seconds = std::chrono::duration<double>(Clock::now() - start).count();
   if (!result.frame.ok()) return result.frame.status();
+  RETURN_IF_ERROR(Stage(call, "encode", 0.8, 1));
   const auto encode_start = Clock::now();
   render::PngOptions png;
   png.compression_level = request.png_level() == 0 ? 1 : int(request.png_level());

@@ -15,6 +15,13 @@ void ToProto(const SessionInfo& info, v1::Session& out) {
   out.set_bytes(info.bytes);
 }
 
+// "sessions/S/objects/O" -> "sessions/S", the strand an object's calls run on ("" for a
+// malformed name: the store's lookup then answers INVALID_ARGUMENT).
+std::string_view SessionOf(std::string_view object) {
+  const size_t slash = object.find("/objects/");
+  return slash == std::string_view::npos ? std::string_view() : object.substr(0, slash);
+}
+
 }  // namespace
 
 absl::StatusOr<std::string> ClearFlowServiceImpl::MaybeStore(const std::string& session,
@@ -25,10 +32,10 @@ absl::StatusOr<std::string> ClearFlowServiceImpl::MaybeStore(const std::string& 
   return sessions_.AddObject(session, kind, dataset, std::move(geometry));
 }
 
-grpc::Status ClearFlowServiceImpl::CreateSession(grpc::ServerContext*,
+grpc::Status ClearFlowServiceImpl::CreateSession(grpc::ServerContext* context,
                                                  const v1::CreateSessionRequest* request,
                                                  v1::Session* response) {
-  return Guarded("CreateSession", [&]() -> absl::Status {
+  return Serve(context, {"CreateSession", "", ""}, response, [&](Call&) -> absl::Status {
     ASSIGN_OR_RETURN(SessionInfo info,
                      sessions_.Create(std::chrono::seconds(request->ttl_seconds())));
     ToProto(info, *response);
@@ -36,26 +43,28 @@ grpc::Status ClearFlowServiceImpl::CreateSession(grpc::ServerContext*,
   });
 }
 
-grpc::Status ClearFlowServiceImpl::GetSession(grpc::ServerContext*,
+grpc::Status ClearFlowServiceImpl::GetSession(grpc::ServerContext* context,
                                               const v1::GetSessionRequest* request,
                                               v1::Session* response) {
-  return Guarded("GetSession", [&]() -> absl::Status {
+  return Serve(context, {"GetSession", request->name(), ""}, response, [&](Call&) -> absl::Status {
     ASSIGN_OR_RETURN(SessionInfo info, sessions_.Get(request->name()));
     ToProto(info, *response);
     return absl::OkStatus();
   });
 }
 
-grpc::Status ClearFlowServiceImpl::DeleteSession(grpc::ServerContext*,
+grpc::Status ClearFlowServiceImpl::DeleteSession(grpc::ServerContext* context,
                                                  const v1::DeleteSessionRequest* request,
-                                                 v1::DeleteResponse*) {
-  return Guarded("DeleteSession", [&] { return sessions_.Delete(request->name()); });
+                                                 v1::DeleteResponse* response) {
+  return Serve(context, {"DeleteSession", request->name(), ""}, response,
+               [&](Call&) { return sessions_.Delete(request->name()); });
 }
 
-grpc::Status ClearFlowServiceImpl::ListObjects(grpc::ServerContext*,
+grpc::Status ClearFlowServiceImpl::ListObjects(grpc::ServerContext* context,
                                                const v1::ListObjectsRequest* request,
                                                v1::ListObjectsResponse* response) {
-  return Guarded("ListObjects", [&]() -> absl::Status {
+  return Serve(context, {"ListObjects", request->session(), ""}, response,
+               [&](Call&) -> absl::Status {
     ASSIGN_OR_RETURN(auto objects, sessions_.ListObjects(request->session()));
     for (const auto& o : objects) {
       v1::ObjectInfo* info = response->add_objects();
@@ -72,19 +81,24 @@ grpc::Status ClearFlowServiceImpl::ListObjects(grpc::ServerContext*,
   });
 }
 
-grpc::Status ClearFlowServiceImpl::GetObjectGeometry(grpc::ServerContext*,
+grpc::Status ClearFlowServiceImpl::GetObjectGeometry(grpc::ServerContext* context,
                                                      const v1::GetObjectGeometryRequest* request,
                                                      grpc::ServerWriter<v1::FileChunk>* writer) {
-  return Guarded("GetObjectGeometry", [&]() -> absl::Status {
+  return Serve(context, {"GetObjectGeometry", SessionOf(request->name()), ""}, nullptr,
+               [&](Call& call) -> absl::Status {
     ASSIGN_OR_RETURN(auto object, sessions_.GetObject(request->name()));
-    return WriteChunks(io::VtpBytes(object->geometry), "model/vnd.vtk.vtp+xml", *writer);
+    RETURN_IF_ERROR(call.Stage("encode", 0, 0.5));
+    const std::string bytes = io::VtpBytes(object->geometry);
+    RETURN_IF_ERROR(call.Stage("send", 0.5, 1));
+    return WriteChunks(bytes, "model/vnd.vtk.vtp+xml", *writer, &call);
   });
 }
 
-grpc::Status ClearFlowServiceImpl::DeleteObject(grpc::ServerContext*,
+grpc::Status ClearFlowServiceImpl::DeleteObject(grpc::ServerContext* context,
                                                 const v1::DeleteObjectRequest* request,
-                                                v1::DeleteResponse*) {
-  return Guarded("DeleteObject", [&] { return sessions_.DeleteObject(request->name()); });
+                                                v1::DeleteResponse* response) {
+  return Serve(context, {"DeleteObject", SessionOf(request->name()), ""}, response,
+               [&](Call&) { return sessions_.DeleteObject(request->name()); });
 }
 
 }  // namespace clearflow::server

@@ -17,3 +17,17 @@ add_test(NAME python_batch_example_e2e
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_batch_test.py
                  ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(python_batch_example_e2e PROPERTIES LABELS e2e TIMEOUT 300)
+
+# Request ids, progress, cancellation, the job queue, logs and drain (a server of their own
+# with --workers 1).
+clearflow_add_test(clearflow_operations_e2e_tests
+  SOURCES server_process.cc operations_e2e_test.cc
+  LIBS gRPC::grpc++ nlohmann_json::nlohmann_json clearflow::client
+  LABEL e2e)
+target_include_directories(clearflow_operations_e2e_tests PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(clearflow_operations_e2e_tests clearflow-server clearflow)
+
+add_test(NAME python_progress_e2e
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_progress_test.py
+                 ${PROJECT_BINARY_DIR})
+set_tests_properties(python_progress_e2e PROPERTIES LABELS e2e TIMEOUT 300)

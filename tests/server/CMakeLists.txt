@@ -3,3 +3,9 @@ find_package(Threads REQUIRED)
 clearflow_add_test(clearflow_server_tests SOURCES latest_wins_test.cc
                    LIBS Threads::Threads LABEL unit)
 target_include_directories(clearflow_server_tests PRIVATE ${PROJECT_SOURCE_DIR})
+
+# The service's worker pool, operation registry and the registry's derived-data cache
+# (label unit; they link the server core but start no server).
+clearflow_add_test(clearflow_server_core_tests
+                   SOURCES worker_pool_test.cc operation_registry_test.cc derived_cache_test.cc
+                   LIBS clearflow::server_core LABEL unit)

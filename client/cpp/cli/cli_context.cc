@@ -1,14 +1,71 @@
 #include "client/cpp/cli/cli_context.h"
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <mutex>
 
 namespace clearflow::cli {
 
+client::ClearFlowClient& CliContext::Client() {
+  if (!client_) {
+    client_ = std::make_unique<client::ClearFlowClient>(server);
+    client_->SetRequestId(request_id);
+    if (progress) {
+      const bool json = json_output;
+      client_->SetProgressCallback(
+          [json](const v1::OperationProgress& p) { PrintProgress(p, json); });
+    }
+  }
+  return *client_;
+}
+
 void AddJsonFlag(CLI::App* command, CliContext& context) {
   command->add_flag("--json", context.json_output, "print results as JSON on stdout");
+  AddGlobalOperationFlags(*command, context);
+}
+
+void AddGlobalOperationFlags(CLI::App& app, CliContext& context) {
+  app.add_flag("--progress", context.progress,
+               "print the server's progress (stage, percent done) on stderr while it works");
+  app.add_option("--request-id", context.request_id,
+                 "x-request-id for the calls, so `clearflow watch/cancel ID` can find them");
+}
+
+void PrintProgress(const v1::OperationProgress& p, bool json) {
+  // One line per visible change: the printer sees every update the server sends, which may
+  // be many per percent.
+  static std::mutex mutex;
+  static std::string last;
+  std::lock_guard<std::mutex> lock(mutex);
+  const int percent = int(std::floor(p.fraction() * 100));
+  std::string key = p.request_id() + '|' + p.stage() + '|' + std::to_string(percent) +
+                    (p.done() ? "|done" : "");
+  if (key == last) return;
+  last = std::move(key);
+  if (json) {
+    nlohmann::ordered_json line = {{"request_id", p.request_id()},
+                                   {"method", p.method()},
+                                   {"stage", p.stage()},
+                                   {"fraction", p.fraction()},
+                                   {"done", p.done()}};
+    if (p.done()) {
+      line["code"] = absl::StatusCodeToString(static_cast<absl::StatusCode>(p.code()));
+      line["message"] = p.message();
+    }
+    std::cerr << line.dump() << std::endl;
+    return;
+  }
+  std::cerr << p.method() << ": " << (p.stage().empty() ? "-" : p.stage()) << "  " << percent
+            << "%";
+  if (p.done())
+    std::cerr << "  done"
+              << (p.code() == 0 ? ""
+                                : " (" + absl::StatusCodeToString(
+                                             static_cast<absl::StatusCode>(p.code())) + ")");
+  std::cerr << std::endl;
 }
 
 int Fail(const absl::Status& status) {

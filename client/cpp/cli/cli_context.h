@@ -19,11 +19,11 @@ using json = nlohmann::ordered_json;
 struct CliContext {
   std::string server = "127.0.0.1:50071";
   bool json_output = false;
+  bool progress = false;   // --progress: print the server's progress of each call on stderr
+  std::string request_id;  // --request-id: x-request-id of the verb's calls ("" = fresh)
 
-  client::ClearFlowClient& Client() {
-    if (!client_) client_ = std::make_unique<client::ClearFlowClient>(server);
-    return *client_;
-  }
+  // Made on first use, with the progress printer and the request id applied.
+  client::ClearFlowClient& Client();
 
  private:
   std::unique_ptr<client::ClearFlowClient> client_;
@@ -35,8 +35,16 @@ struct Verb {
   std::function<int()> run;
 };
 
-// Adds --json to a subcommand so it may stand after the verb as well as before it.
+// Adds --json, --progress and --request-id to a subcommand so they may stand after the verb
+// as well as before it.
 void AddJsonFlag(CLI::App* command, CliContext& context);
+// The global forms of --progress and --request-id (before the verb).
+void AddGlobalOperationFlags(CLI::App& app, CliContext& context);
+
+// Prints one progress update on stderr: "stage  42%" (a line per visible change), or with
+// --json one JSON object per line {"request_id", "method", "stage", "fraction", "done"[,
+// "code", "message"]}.
+void PrintProgress(const v1::OperationProgress& progress, bool json);
 
 // Prints "clearflow: CODE: message" on stderr; exit code 2 for the caller's mistakes
 // (INVALID_ARGUMENT, OUT_OF_RANGE), 3 for NOT_FOUND, 1 otherwise.
@@ -52,5 +60,7 @@ void AddDatasetVerbs(CLI::App& app, CliContext& context, std::vector<Verb>& verb
 void AddIntegralVerbs(CLI::App& app, CliContext& context, std::vector<Verb>& verbs);
 void AddSessionVerbs(CLI::App& app, CliContext& context, std::vector<Verb>& verbs);
 void AddInteractiveVerbs(CLI::App& app, CliContext& context, std::vector<Verb>& verbs);
+// operation_verbs.cc: watch ID, cancel ID.
+void AddOperationVerbs(CLI::App& app, CliContext& context, std::vector<Verb>& verbs);
 
 }  // namespace clearflow::cli

@@ -26,7 +26,9 @@ from clearflow.render import COLOR_MAPS, Camera, RenderItem
 from clearflow.results import (ObjectInfo, Pick, RenderResult, SessionInfo, StreamlinesResult,
                                StreamSurfaceResult)
 from clearflow.session import Session
+from clearflow.progress import Progress
 
 __all__ = ["ArrayInfo", "COLOR_MAPS", "Camera", "ClearFlowError", "Client", "Dataset",
            "DatasetSummary", "Frame", "ObjectInfo", "Pick", "RenderItem", "RenderResult", "Session",
-           "SessionInfo", "Stats", "StreamSurfaceResult", "StreamlinesResult", "View"]
+           "SessionInfo", "Stats", "StreamSurfaceResult", "StreamlinesResult", "View",
+           "Progress"]

@@ -8,7 +8,7 @@ from typing import Iterable, List, Optional, Sequence
 
 import grpc
 
-from clearflow import interact, params
+from clearflow import interact, params, progress
 from clearflow import render as render_args
 from clearflow.errors import ClearFlowError, from_rpc_error
 from clearflow.results import (Pick, RenderResult, StreamlinesResult, StreamSurfaceResult,
@@ -76,15 +76,22 @@ class Client:
     Every method raises clearflow.ClearFlowError on a server error (and on an argument the
     client can reject before sending); use it as a context manager (or call close()) to
     release the channel. timeout is the per-call deadline in seconds.
+
+    on_progress, when given, is called (from a background thread) with a clearflow.Progress
+    for every progress update of every call; the last update of a call has done=True. The
+    x-request-id of the latest call is in .last_request_id, for watch() / cancel() elsewhere.
     """
 
-    def __init__(self, address: str = "127.0.0.1:50071", timeout: float = 600.0):
+    def __init__(self, address: str = "127.0.0.1:50071", timeout: float = 600.0,
+                 on_progress=None):
         self._channel = grpc.insecure_channel(
             address, options=[("grpc.max_receive_message_length", _MAX_MESSAGE),
                               ("grpc.max_send_message_length", _MAX_MESSAGE)])
         self._stub = pb_grpc.ClearFlowServiceStub(self._channel)
         self._timeout = timeout
+        self._on_progress = on_progress
         self.address = address
+        self.last_request_id = None
 
     def close(self):
         self._channel.close()
@@ -95,28 +102,67 @@ class Client:
     def __exit__(self, *exc):
         self.close()
 
+    def _start(self):
+        """A fresh x-request-id for the next call (and its progress follower, if wanted)."""
+        request_id = progress.new_request_id()
+        self.last_request_id = request_id
+        follower = (progress.Follower(self._stub, request_id, self._on_progress)
+                    if self._on_progress else None)
+        return ((progress.REQUEST_ID_KEY, request_id),), follower
+
     def _call(self, method: str, request):
+        metadata, follower = self._start()
         try:
-            return getattr(self._stub, method)(request, timeout=self._timeout)
+            return getattr(self._stub, method)(request, timeout=self._timeout,
+                                               metadata=metadata)
         except grpc.RpcError as error:
             raise from_rpc_error(error) from None
+        finally:
+            if follower:
+                follower.finish()
 
     def _download(self, method: str, request) -> bytes:
         """Joins a stream of FileChunk messages into the whole file, checking its length
         against the total every chunk announces (a cut stream must not pass for a file)."""
         parts, total = [], None
+        metadata, follower = self._start()
         try:
-            for chunk in getattr(self._stub, method)(request, timeout=self._timeout):
+            for chunk in getattr(self._stub, method)(request, timeout=self._timeout,
+                                                     metadata=metadata):
                 parts.append(chunk.data)
                 total = chunk.total_bytes
         except grpc.RpcError as error:
             raise from_rpc_error(error) from None
+        finally:
+            if follower:
+                follower.finish()
         data = b"".join(parts)
         if total is not None and total != len(data):
             raise ClearFlowError(grpc.StatusCode.DATA_LOSS,
                                  f"{method}: received {len(data)} bytes, the server announced "
                                  f"{total}")
         return data
+
+    # --- operations -----------------------------------------------------------------------
+
+    def watch(self, request_id: str):
+        """WatchOperation: yields clearflow.Progress updates of the request with that
+        x-request-id until it is done (the last one has done=True and its final code)."""
+        try:
+            for update in self._stub.WatchOperation(
+                    pb.WatchOperationRequest(request_id=request_id)):
+                yield progress.from_proto(update)
+        except grpc.RpcError as error:
+            raise from_rpc_error(error) from None
+
+    def cancel(self, request_id: str) -> "progress.Progress":
+        """CancelOperation: asks the request with that x-request-id to stop; it then fails
+        with CANCELLED. Returns its progress when asked."""
+        try:
+            return progress.from_proto(self._stub.CancelOperation(
+                pb.CancelOperationRequest(request_id=request_id), timeout=self._timeout))
+        except grpc.RpcError as error:
+            raise from_rpc_error(error) from None
 
     # --- datasets -------------------------------------------------------------------------
 
