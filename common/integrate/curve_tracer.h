@@ -33,8 +33,10 @@ inline Termination TerminationFromOutcome(SampleOutcome o) {
 template <class Field>
 class CurveTracer {
  public:
-  CurveTracer(const Field& field, const IntegratorParams& params)
-      : field_(field), p_(params) {}
+  CurveTracer(const Field& field, const IntegratorParams& params) : field_(field), p_(params) {
+    if constexpr (requires(Vec3* lo, Vec3* hi) { field.Bounds(lo, hi); })
+      has_box_ = field.Bounds(&box_lo_, &box_hi_);
+  }
 
   struct StepOut {
     Vec3 x;
@@ -65,6 +67,7 @@ class CurveTracer {
     int bisect_it = -1;
     double lo = 0.0, hi = 0.0;
     bool have_best = false;
+    int newton = 0;  // failed probes since the last inside one (see ProbeStep)
     Termination bisect_why = Termination::kNone;
     StepOut best;
   };
@@ -176,30 +179,20 @@ class CurveTracer {
     CurveVertex& cur = s->cur;
     const double sign = s->sign;
     const double time_per_unit = s->time_per_unit;
-    const double len_per_unit = s->len_per_unit;
     if (o != SampleOutcome::kInside) {
       *why = TerminationFromOutcome(o);
       if (!p_.end_on_boundary) return false;
-      // Bisection on the step: lo always succeeds, hi fails. The curve ends within
+      // Search on the step size: lo always succeeds, hi fails. The curve ends within
       // boundary_tolerance (in length) of where the flow leaves the valid domain.
-      double lo = 0.0, hi = s->step;
-      StepOut best;
-      bool have = false;
-      for (int it = 0; it < 64 && (hi - lo) * len_per_unit > p_.boundary_tolerance; ++it) {
-        const double mid = 0.5 * (lo + hi);
+      StartBisection(s, o);
+      while (BisectPlan(s)) {
         StepOut trial;
         const SampleOutcome om = p_.method == Method::kRK4
-                                     ? Rk4(cur, sign, mid, time_per_unit, &trial)
-                                     : Dp45(cur, sign, mid, time_per_unit, &trial, nullptr);
-        if (om == SampleOutcome::kInside) {
-          lo = mid;
-          best = trial;
-          have = true;
-        } else {
-          hi = mid;
-        }
+                                     ? Rk4(cur, sign, s->step, time_per_unit, &trial)
+                                     : Dp45(cur, sign, s->step, time_per_unit, &trial, nullptr);
+        BisectUpdate(s, om, trial);
       }
-      if (have) Emit(cur, sign, best, lo * time_per_unit, sink);
+      BisectEnd(s, sink, why);
       return false;
     }
     if (s->step < s->planned) s->clipped = false;  // RK45 shrank the clipped step
@@ -220,21 +213,18 @@ class CurveTracer {
   bool FinishLane(State* s, SampleOutcome o, const StepOut& out, Sink& sink,
                   Termination* why) const {
     if (o != SampleOutcome::kInside && p_.end_on_boundary && p_.method == Method::kRK4) {
-      s->bisect_why = TerminationFromOutcome(o);
-      s->bisect_it = 0;
-      s->lo = 0.0;
-      s->hi = s->step;
-      s->have_best = false;
+      StartBisection(s, o);
       return true;
     }
     return Finish(s, o, out, sink, why);
   }
   // The next probe's step in s->step (true), or false when the bracket is small enough.
   bool BisectPlan(State* s) const {
-    if (s->bisect_it >= 64 || !((s->hi - s->lo) * s->len_per_unit > p_.boundary_tolerance))
+    if (s->bisect_it >= kMaxProbes ||
+        !((s->hi - s->lo) * s->len_per_unit > p_.boundary_tolerance))
       return false;
     ++s->bisect_it;
-    s->step = 0.5 * (s->lo + s->hi);
+    s->step = ProbeStep(*s);
     return true;
   }
   void BisectUpdate(State* s, SampleOutcome o, const StepOut& out) const {
@@ -242,8 +232,10 @@ class CurveTracer {
       s->lo = s->step;
       s->best = out;
       s->have_best = true;
+      s->newton = 0;
     } else {
       s->hi = s->step;
+      s->newton = std::min(s->newton + 1, 2);
     }
   }
   // Emits the last inside probe and ends the curve (why = the failed step's reason).
@@ -255,6 +247,41 @@ class CurveTracer {
   }
 
  private:
+  // Probes of one boundary search: bisection alone needs log2(step / tolerance) (~16 for the
+  // bench's 0.05 / 1e-6); the predicted probes of ProbeStep usually need 3-4.
+  static constexpr int kMaxProbes = 96;
+
+  void StartBisection(State* s, SampleOutcome o) const {
+    s->bisect_why = TerminationFromOutcome(o);
+    s->bisect_it = 0;
+    s->lo = 0.0;
+    s->hi = s->step;
+    s->have_best = false;
+    s->newton = 0;
+  }
+
+  // The next step size to try in (lo, hi). Leaving the grid's box, the curve continued
+  // straight from the last inside point x(lo) along its direction g(x(lo)) crosses a face
+  // after `reach` step units; the exit is there to O(curvature x reach^2), so from each new
+  // inside point the search tries just beyond that crossing (a quarter tolerance), then just
+  // short of it, then bisects: near the exit each inside probe squares the error (Newton's
+  // method on the face's distance), and the bracket closes in 3-4 probes. Entering an
+  // invalid region (no geometry to aim at), or a field without a box: plain bisection.
+  double ProbeStep(const State& s) const {
+    const double mid = 0.5 * (s.lo + s.hi);
+    if (!has_box_ || s.bisect_why != Termination::kOutOfDomain || s.newton > 1) return mid;
+    const Vec3& x = s.have_best ? s.best.x : s.cur.position;
+    const Vec3 d = Direction(s.have_best ? s.best.u : s.cur.velocity, s.sign);
+    double reach = HUGE_VAL;
+    for (int a = 0; a < 3; ++a) {
+      if (d[a] > 0.0) reach = std::min(reach, (box_hi_[a] - x[a]) / d[a]);
+      if (d[a] < 0.0) reach = std::min(reach, (box_lo_[a] - x[a]) / d[a]);
+    }
+    const double quarter_tol = 0.25 * p_.boundary_tolerance / s.len_per_unit;  // step units
+    const double h = s.lo + std::max(0.0, reach) + (s.newton == 0 ? quarter_tol : -quarter_tol);
+    return h > s.lo && h < s.hi ? h : mid;
+  }
+
   static bool Stop(Termination reason, Termination* why) {
     *why = reason;
     return false;
@@ -444,6 +471,8 @@ class CurveTracer {
 
   const Field& field_;
   const IntegratorParams& p_;
+  bool has_box_ = false;  // the field's domain box (Field::Bounds), for ProbeStep
+  Vec3 box_lo_ = Vec3::Zero(), box_hi_ = Vec3::Zero();
 };
 
 // Adapters from a source to the Field concept.
@@ -453,6 +482,12 @@ struct SourceField {  // time-dependent: u(p, t)
   [[gnu::always_inline]] SampleOutcome operator()(const Vec3& p, double t, Vec3* u) const {
     return source.Sample(p, t, u);
   }
+  // The box outside which Sample answers kOutsideDomain (its grid's bounds).
+  bool Bounds(Vec3* lo, Vec3* hi) const {
+    *lo = source.Grid().BoundsMin();
+    *hi = source.Grid().BoundsMax();
+    return true;
+  }
 };
 template <class Source>
 struct FrozenField {  // a streamline: u(p, t_seed) whatever the integration time
@@ -460,6 +495,11 @@ struct FrozenField {  // a streamline: u(p, t_seed) whatever the integration tim
   double t_frozen;
   [[gnu::always_inline]] SampleOutcome operator()(const Vec3& p, double /*t*/, Vec3* u) const {
     return source.Sample(p, t_frozen, u);
+  }
+  bool Bounds(Vec3* lo, Vec3* hi) const {
+    *lo = source.Grid().BoundsMin();
+    *hi = source.Grid().BoundsMax();
+    return true;
   }
   // Lock-step sampling where the source has it (a steady grid: all lanes' cells located and
   // prefetched, then interpolated); one call per lane otherwise.
