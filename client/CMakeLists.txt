@@ -2,7 +2,7 @@
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 
-add_library(clearflow_client STATIC cpp/clearflow_client.cc)
+add_library(clearflow_client STATIC cpp/clearflow_client.cc cpp/family_client.cc)
 add_library(clearflow::client ALIAS clearflow_client)
 target_include_directories(clearflow_client PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(clearflow_client PUBLIC clearflow::proto absl::status absl::statusor
@@ -10,7 +10,7 @@ target_link_libraries(clearflow_client PUBLIC clearflow::proto absl::status absl
 
 add_executable(clearflow cpp/main.cc cpp/cli/cli_context.cc cpp/cli/dataset_verbs.cc
                cpp/cli/integral_verbs.cc cpp/cli/session_verbs.cc
-               cpp/cli/interactive_verbs.cc
+               cpp/cli/interactive_verbs.cc cpp/cli/family_verbs.cc
                cpp/cli/operation_verbs.cc)
 target_link_libraries(clearflow PRIVATE clearflow::client CLI11::CLI11 nlohmann_json::nlohmann_json
                       absl::strings

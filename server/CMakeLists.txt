@@ -12,6 +12,7 @@ add_library(clearflow_server_core STATIC
   dataset/dataset_registry.cc
   log/log.cc
   service/clearflow_service.cc
+  service/family_handlers.cc
   service/field_export.cc
   service/import_handler.cc
   service/integral_handlers.cc

@@ -86,6 +86,19 @@ class ClearFlowClient {
   // Uploads .vtp bytes into a session as an object.
   absl::StatusOr<v1::ObjectInfo> ImportObject(const std::string& session, std::string vtp,
                                               const std::string& dataset = "");
+  // Time-dependent structures and families (family_client.cc).
+  absl::StatusOr<v1::ComputeStreamlinesResponse> ComputePathlines(
+      const v1::ComputePathlinesRequest& request);
+  absl::StatusOr<v1::ComputeStreamSurfaceResponse> ComputePathSurface(
+      const v1::ComputePathSurfaceRequest& request);
+  absl::StatusOr<v1::ComputeFamilyResponse> ComputeStreaklines(
+      const v1::ComputeStreaklinesRequest& request);
+  absl::StatusOr<v1::ComputeFamilyResponse> ComputeTimelines(
+      const v1::ComputeTimelinesRequest& request);
+  absl::StatusOr<v1::ComputeFamilyResponse> ComputeStreakSurfaces(
+      const v1::ComputeStreakSurfacesRequest& request);
+  absl::StatusOr<v1::ComputeFamilyResponse> ComputeTimeSurfaces(
+      const v1::ComputeTimeSurfacesRequest& request);
 
  private:
   std::unique_ptr<grpc::ClientContext> NewContext() const;

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   std::vector<Verb> verbs;
   AddDatasetVerbs(app, context, verbs);
   AddIntegralVerbs(app, context, verbs);
+  AddFamilyVerbs(app, context, verbs);
   AddSessionVerbs(app, context, verbs);
   AddInteractiveVerbs(app, context, verbs);
   AddOperationVerbs(app, context, verbs);

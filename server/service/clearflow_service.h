@@ -5,6 +5,7 @@
 #include <functional>
 
 #include "clearflow/v1/clearflow_service.grpc.pb.h"
+#include "common/status/operation_control.h"
 #include "server/dataset/dataset_registry.h"
 #include "server/render/render_thread.h"
 #include "server/service/call.h"
@@ -65,6 +66,25 @@ class ClearFlowServiceImpl final
   // import_handler.cc
   grpc::Status ImportObject(grpc::ServerContext* context, const v1::ImportObjectRequest* request,
                             v1::ObjectInfo* response) override;
+  // family_handlers.cc: path lines, path surfaces and the families (one mesh per time).
+  grpc::Status ComputePathlines(grpc::ServerContext* context,
+                                const v1::ComputePathlinesRequest* request,
+                                v1::ComputeStreamlinesResponse* response) override;
+  grpc::Status ComputePathSurface(grpc::ServerContext* context,
+                                  const v1::ComputePathSurfaceRequest* request,
+                                  v1::ComputeStreamSurfaceResponse* response) override;
+  grpc::Status ComputeStreaklines(grpc::ServerContext* context,
+                                  const v1::ComputeStreaklinesRequest* request,
+                                  v1::ComputeFamilyResponse* response) override;
+  grpc::Status ComputeTimelines(grpc::ServerContext* context,
+                                const v1::ComputeTimelinesRequest* request,
+                                v1::ComputeFamilyResponse* response) override;
+  grpc::Status ComputeStreakSurfaces(grpc::ServerContext* context,
+                                     const v1::ComputeStreakSurfacesRequest* request,
+                                     v1::ComputeFamilyResponse* response) override;
+  grpc::Status ComputeTimeSurfaces(grpc::ServerContext* context,
+                                   const v1::ComputeTimeSurfacesRequest* request,
+                                   v1::ComputeFamilyResponse* response) override;
   // operation_handlers.cc. Served on gRPC's threads, not the pool: a watcher must not wait
   // behind the job it watches.
   grpc::Status WatchOperation(grpc::ServerContext* context,
@@ -103,6 +123,25 @@ class ClearFlowServiceImpl final
                                    Call* call = nullptr);
   absl::Status HandleRender(const v1::RenderRequest& request, v1::RenderResponse& response,
                             Call* call = nullptr);
+  // family_handlers.cc; `control` may be null.
+  absl::Status HandlePathlines(const v1::ComputePathlinesRequest& request,
+                               v1::ComputeStreamlinesResponse& response,
+                               const OperationControl* control);
+  absl::Status HandlePathSurface(const v1::ComputePathSurfaceRequest& request,
+                                 v1::ComputeStreamSurfaceResponse& response,
+                                 const OperationControl* control);
+  absl::Status HandleStreaklines(const v1::ComputeStreaklinesRequest& request,
+                                 v1::ComputeFamilyResponse& response,
+                                 const OperationControl* control);
+  absl::Status HandleTimelines(const v1::ComputeTimelinesRequest& request,
+                               v1::ComputeFamilyResponse& response,
+                               const OperationControl* control);
+  absl::Status HandleStreakSurfaces(const v1::ComputeStreakSurfacesRequest& request,
+                                    v1::ComputeFamilyResponse& response,
+                                    const OperationControl* control);
+  absl::Status HandleTimeSurfaces(const v1::ComputeTimeSurfacesRequest& request,
+                                  v1::ComputeFamilyResponse& response,
+                                  const OperationControl* control);
   // Keeps `geometry` in `session` when the request named one; returns the object name ("" when
   // no session was named).
   absl::StatusOr<std::string> MaybeStore(const std::string& session, const char* kind,

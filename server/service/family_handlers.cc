@@ -77,6 +77,18 @@ MemberCounts SurfaceCounts(const mesh::PolyData& poly) {
   return c;
 }
 
+// Parameter-space refinement of a surface family; 0 = none.
+absl::StatusOr<surface::FamilyRefinement> Refinement(double max_edge_length) {
+  if (!(std::isfinite(max_edge_length) && max_edge_length >= 0))
+    return absl::InvalidArgumentError(absl::StrCat(
+        "max_edge_length must be finite and >= 0 (0 = no refinement), got ", max_edge_length));
+  surface::FamilyRefinement refinement;
+  refinement.max_edge_length = max_edge_length;
+  if (absl::Status s = refinement.Validate(); !s.ok())
+    return absl::InvalidArgumentError(absl::StrCat("max_edge_length: ", s.message()));
+  return refinement;
+}
+
 // Serializes (unless only stored) and stores (when a session is named) every member.
 template <typename Request>
 absl::Status EmitFamily(SessionStore& sessions, const Request& request, const char* kind,
@@ -264,6 +276,7 @@ absl::Status ClearFlowServiceImpl::HandleStreakSurfaces(
                                                     request.seed_points()));
   surface::StreakSurfaceParams params;
   ASSIGN_OR_RETURN(params.integrator, FamilyIntegrator(request.params()));
+  ASSIGN_OR_RETURN(params.refinement, Refinement(request.max_edge_length()));
   RETURN_IF_ERROR(CheckSession(sessions_, request.session()));
   ASSIGN_OR_RETURN(auto series, registry_.Open(request.dataset()));
   const TimeRange range = RangeOf(*series);
@@ -293,6 +306,7 @@ absl::Status ClearFlowServiceImpl::HandleTimeSurfaces(const v1::ComputeTimeSurfa
   ASSIGN_OR_RETURN(surface::SeedingPatch patch, PatchFromProto(request));
   surface::TimeSurfaceParams params;
   ASSIGN_OR_RETURN(params.integrator, FamilyIntegrator(request.params()));
+  ASSIGN_OR_RETURN(params.refinement, Refinement(request.max_edge_length()));
   RETURN_IF_ERROR(CheckSession(sessions_, request.session()));
   ASSIGN_OR_RETURN(auto series, registry_.Open(request.dataset()));
   const TimeRange range = RangeOf(*series);

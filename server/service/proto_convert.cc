@@ -1,6 +1,8 @@
 #include "server/service/proto_convert.h"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 
@@ -88,6 +90,183 @@ absl::StatusOr<integrate::CurveParams> FromProto(const v1::IntegrationParams& pa
   if (absl::Status s = out.Validate(); !s.ok())
     return absl::InvalidArgumentError(absl::StrCat("params: ", s.message()));
   return out;
+}
+
+}  // namespace clearflow::server
+
+// --- time-dependent requests ---------------------------------------------------------------
+
+namespace clearflow::server {
+
+absl::StatusOr<std::vector<math::Vec3>> SeedsFromProto(
+    const google::protobuf::RepeatedPtrField<v1::Vec3>& seeds, const std::string& field) {
+  if (seeds.empty()) return absl::InvalidArgumentError(field + " must hold at least 1 point");
+  if (seeds.size() > integrate::kMaxSeeds)
+    return absl::ResourceExhaustedError(absl::StrCat(field, " holds ", seeds.size(),
+                                                     " points, above the limit of ",
+                                                     integrate::kMaxSeeds));
+  std::vector<math::Vec3> out;
+  out.reserve(size_t(seeds.size()));
+  for (int i = 0; i < seeds.size(); ++i) {
+    absl::StatusOr<math::Vec3> p = FromProto(seeds[i], absl::StrCat(field, "[", i, "]"));
+    if (!p.ok()) return p.status();
+    out.push_back(*p);
+  }
+  return out;
+}
+
+TimeRange RangeOf(const field::TimeSeries& series) {
+  return {series.StartTime(), series.EndTime(), series.IsSteady()};
+}
+
+namespace {
+
+absl::Status CheckTime(double t, const std::string& field, const TimeRange& range) {
+  if (!std::isfinite(t))
+    return absl::InvalidArgumentError(absl::StrCat(field, " must be finite, got ", t));
+  if (!range.steady && (t < range.start || t > range.end))
+    return absl::InvalidArgumentError(absl::StrCat(field, " = ", t,
+                                                   " is outside the dataset's time range [",
+                                                   range.start, ", ", range.end, "]"));
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::StatusOr<double> SeedTime(bool has_value, double value, const TimeRange& range) {
+  const double t = has_value ? value : range.start;
+  if (absl::Status s = CheckTime(t, "seed_time", range); !s.ok()) return s;
+  return t;
+}
+
+absl::StatusOr<std::vector<double>> TimesFromProto(const v1::TimeList& list,
+                                                   const std::string& field,
+                                                   const TimeRange& range) {
+  std::vector<double> out;
+  if (list.times_size() > 0) {
+    if (list.count() != 0 || list.start() != 0 || list.end() != 0)
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, ": give either times or start/end/count, not both"));
+    if (list.times_size() > kMaxFamilyTimes)
+      return absl::InvalidArgumentError(absl::StrCat(field, " holds ", list.times_size(),
+                                                     " times, above the limit of ",
+                                                     kMaxFamilyTimes));
+    out.assign(list.times().begin(), list.times().end());
+  } else {
+    if (list.count() == 0)
+      return absl::InvalidArgumentError(absl::StrCat(
+          field, " is required: a list of times, or start/end/count with count >= 1"));
+    if (list.count() > uint32_t(kMaxFamilyTimes))
+      return absl::InvalidArgumentError(absl::StrCat(field, ".count must be <= ",
+                                                     kMaxFamilyTimes, ", got ", list.count()));
+    if (absl::Status s = CheckTime(list.start(), field + ".start", range); !s.ok()) return s;
+    if (absl::Status s = CheckTime(list.end(), field + ".end", range); !s.ok()) return s;
+    if (list.count() > 1 && !(list.end() > list.start()))
+      return absl::InvalidArgumentError(absl::StrCat(field, ".end must be > ", field,
+                                                     ".start when count > 1, got start ",
+                                                     list.start(), ", end ", list.end()));
+    const int n = int(list.count());
+    for (int k = 0; k < n; ++k)
+      out.push_back(k + 1 == n && n > 1
+                        ? list.end()  // exactly the end, no rounding past the range
+                        : list.start() + (list.end() - list.start()) * double(k) /
+                                             double(std::max(1, n - 1)));
+  }
+  for (size_t i = 0; i < out.size(); ++i) {
+    if (absl::Status s = CheckTime(out[i], absl::StrCat(field, "[", i, "]"), range); !s.ok())
+      return s;
+    if (i > 0 && !(out[i] > out[i - 1]))
+      return absl::InvalidArgumentError(absl::StrCat(field, " must increase: ", field, "[", i,
+                                                     "] = ", out[i], " follows ", out[i - 1]));
+  }
+  return out;
+}
+
+absl::Status CheckOutputsAfter(const std::vector<double>& outputs, double first,
+                               const std::string& first_field) {
+  if (!outputs.empty() && outputs.front() < first)
+    return absl::InvalidArgumentError(absl::StrCat("output_times[0] = ", outputs.front(),
+                                                   " must be >= ", first_field, " = ", first));
+  return absl::OkStatus();
+}
+
+absl::StatusOr<SeedLine> SeedLineFromProto(const v1::Vec3& start, const v1::Vec3& end,
+                                           uint32_t seed_points) {
+  absl::StatusOr<math::Vec3> a = FromProto(start, "seed_start");
+  if (!a.ok()) return a.status();
+  absl::StatusOr<math::Vec3> b = FromProto(end, "seed_end");
+  if (!b.ok()) return b.status();
+  const int n = seed_points == 0 ? 100 : int(std::min<uint32_t>(seed_points, 1u << 30));
+  if (n < 2 || n > surface::kMaxSeedSamples)
+    return absl::InvalidArgumentError(absl::StrCat(
+        "seed_points must be in [2, ", surface::kMaxSeedSamples, "], got ", seed_points));
+  if ((*b - *a).norm() == 0.0)
+    return absl::InvalidArgumentError("seed_start and seed_end must differ (a zero-length line)");
+  absl::StatusOr<surface::SeedingCurve> curve = surface::SeedingCurve::FromPolyline({*a, *b}, n);
+  if (!curve.ok()) return curve.status();
+  SeedLine line{*curve, {}};
+  line.points.reserve(size_t(n));
+  for (int i = 0; i < n; ++i) line.points.push_back(line.curve.At(double(i) / double(n - 1)));
+  return line;
+}
+
+absl::StatusOr<surface::StreamSurfaceParams> FrontParams(const v1::IntegrationParams& proto,
+                                                         v1::FrontAdvance front, double length,
+                                                         const surface::SeedingCurve& curve) {
+  if (!(std::isfinite(length) && length > 0))
+    return absl::InvalidArgumentError(absl::StrCat(
+        "length (how far the front advances) must be finite and > 0, got ", length));
+  absl::StatusOr<integrate::CurveParams> curve_params = FromProto(proto);
+  if (!curve_params.ok()) return curve_params.status();
+  if (curve_params->direction == integrate::Direction::kBoth)
+    return absl::InvalidArgumentError("params.direction must be forward or backward for a surface");
+  surface::StreamSurfaceParams params;
+  params.integrator = curve_params->integrator;
+  params.direction = curve_params->direction;
+  const double front_step = proto.step() > 0 ? proto.step() : 0.05;
+  switch (front) {
+    case v1::FRONT_ADVANCE_UNSPECIFIED:
+    case v1::FRONT_ADVANCE_ARC_LENGTH:
+      params.front_advance = surface::FrontAdvance::kArcLength;
+      params.front_step_length = front_step;
+      params.max_length = length;
+      params.integrator.step_unit = integrate::StepUnit::kLength;
+      break;
+    case v1::FRONT_ADVANCE_TIME:
+      params.front_advance = surface::FrontAdvance::kTime;
+      params.front_step_time = front_step;
+      params.max_time = length;
+      break;
+    default:
+      return absl::InvalidArgumentError(absl::StrCat("front_advance has unknown value ", front));
+  }
+  params.integrator.step_size = front_step;
+  params.max_edge_length = curve.Length() / double(curve.Samples() - 1);
+  if (absl::Status s = params.Validate(); !s.ok()) return s;
+  return params;
+}
+
+absl::StatusOr<surface::SeedingPatch> PatchFromProto(const v1::ComputeTimeSurfacesRequest& r) {
+  surface::SeedingPatch patch;
+  absl::StatusOr<math::Vec3> origin = FromProto(r.origin(), "origin");
+  if (!origin.ok()) return origin.status();
+  absl::StatusOr<math::Vec3> edge_p = FromProto(r.edge_p(), "edge_p");
+  if (!edge_p.ok()) return edge_p.status();
+  absl::StatusOr<math::Vec3> edge_q = FromProto(r.edge_q(), "edge_q");
+  if (!edge_q.ok()) return edge_q.status();
+  const uint32_t limit = uint32_t(surface::kMaxSeedSamples);
+  for (const auto& [value, name] : {std::pair{r.res_p(), "res_p"}, std::pair{r.res_q(), "res_q"}})
+    if (value == 1 || value > limit)
+      return absl::InvalidArgumentError(
+          absl::StrCat(name, " must be in [2, ", limit, "] (or 0 for 20), got ", value));
+  patch.origin = *origin;
+  patch.edge_p = *edge_p;
+  patch.edge_q = *edge_q;
+  patch.res_p = r.res_p() == 0 ? 20 : int(r.res_p());
+  patch.res_q = r.res_q() == 0 ? 20 : int(r.res_q());
+  if (absl::Status s = patch.Validate(); !s.ok())
+    return absl::InvalidArgumentError(absl::StrCat("seeding patch: ", s.message()));
+  return patch;
 }
 
 }  // namespace clearflow::server

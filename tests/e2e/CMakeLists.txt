@@ -2,7 +2,7 @@
 find_package(nlohmann_json CONFIG REQUIRED)
 clearflow_add_test(clearflow_e2e_tests
   SOURCES server_process.cc cli_e2e_test.cc integral_e2e_test.cc session_e2e_test.cc
-          interactive_e2e_test.cc
+          interactive_e2e_test.cc family_e2e_test.cc live_interact_e2e_test.cc
   LIBS gRPC::grpc++ nlohmann_json::nlohmann_json clearflow::io clearflow::render clearflow::client
   LABEL e2e)
 target_include_directories(clearflow_e2e_tests PRIVATE ${PROJECT_SOURCE_DIR})
@@ -31,3 +31,8 @@ add_test(NAME python_progress_e2e
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_progress_test.py
                  ${PROJECT_BINARY_DIR})
 set_tests_properties(python_progress_e2e PROPERTIES LABELS e2e TIMEOUT 300)
+
+add_test(NAME python_family_e2e
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_family_test.py
+                 ${PROJECT_BINARY_DIR})
+set_tests_properties(python_family_e2e PROPERTIES LABELS e2e TIMEOUT 300)

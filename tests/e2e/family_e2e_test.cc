@@ -140,6 +140,31 @@ TEST_F(FamilyE2eTest, TimeSurfacesCorrespondVertexForVertexAndStartOnThePatch) {
   EXPECT_GT(members[4].triangles.size(), 0u);
 }
 
+TEST_F(FamilyE2eTest, RefinedTimeSurfacesGainVerticesAndStillCorrespond) {
+  const std::vector<std::string> args = {
+      "time-surfaces", kGyre, "--origin", "0.2,0.2,0.01", "--edge-p", "0.6,0,0", "--edge-q",
+      "0,0.5,0", "--res-p", "5", "--res-q", "4", "--output-times", "0,5,10", "--step", "0.02"};
+  std::vector<std::string> coarse = args, fine = args;
+  coarse.insert(coarse.end(), {"--out", Path("coarse")});
+  fine.insert(fine.end(), {"--max-edge", "0.08", "--out", Path("fine")});
+  const json c = CliJson(coarse), f = CliJson(fine);
+  ASSERT_FALSE(c.is_null());
+  ASSERT_FALSE(f.is_null());
+  const int n = f.at("members")[0].at("points").get<int>();
+  EXPECT_GT(n, c.at("members")[0].at("points").get<int>()) << "refinement inserted seeds";
+  for (const json& m : f.at("members")) EXPECT_EQ(m.at("points").get<int>(), n);
+  // Every member has the same seed parameters per vertex.
+  const mesh::PolyData first = Read(Path("fine_0.vtp")), last = Read(Path("fine_2.vtp"));
+  ASSERT_NE(first.FindPointArray("p"), nullptr);
+  ASSERT_NE(last.FindPointArray("p"), nullptr);
+  EXPECT_EQ(first.FindPointArray("p")->values, last.FindPointArray("p")->values);
+  EXPECT_EQ(first.FindPointArray("q")->values, last.FindPointArray("q")->values);
+  ExpectInvalid({"time-surfaces", kGyre, "--origin", "0.2,0.2,0.01", "--edge-p", "0.6,0,0",
+                 "--edge-q", "0,0.5,0", "--output-times", "1", "--max-edge", "-1", "--out",
+                 Path("x")},
+                "max_edge_length");
+}
+
 TEST_F(FamilyE2eTest, TimelinesStartOnTheSeedLineAndCountEveryParticle) {
   const json j = CliJson({"timelines", kGyre, "--seed-line", "0.1,0.5,0.01:1.9,0.5,0.01",
                           "--seed-points", "50", "--seed-time", "1", "--output-times",

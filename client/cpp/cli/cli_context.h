@@ -62,5 +62,6 @@ void AddSessionVerbs(CLI::App& app, CliContext& context, std::vector<Verb>& verb
 void AddInteractiveVerbs(CLI::App& app, CliContext& context, std::vector<Verb>& verbs);
 // operation_verbs.cc: watch ID, cancel ID.
 void AddOperationVerbs(CLI::App& app, CliContext& context, std::vector<Verb>& verbs);
+void AddFamilyVerbs(CLI::App& app, CliContext& context, std::vector<Verb>& verbs);
 
 }  // namespace clearflow::cli

@@ -131,7 +131,14 @@ struct FamilyOptions {
   std::string release_times, output_times;
   std::string origin, edge_p, edge_q;
   uint32_t res_p = 0, res_q = 0;
+  double max_edge = 0;  // surface families: refinement edge length, 0 = none
 };
+
+void AddMaxEdge(CLI::App* command, FamilyOptions& f) {
+  command->add_option("--max-edge", f.max_edge,
+                      "refine: insert seeds (at the seed time, so every member keeps the same "
+                      "vertices) where neighbours end farther apart than this; 0 = none");
+}
 
 template <typename Request>
 void SetSeedTime(const FamilyOptions& f, Request& request) {
@@ -223,6 +230,7 @@ int RunStreakSurface(CliContext& c, const std::string& dataset, const FamilyOpti
       !s.ok())
     return Fail(s);
   request.set_seed_points(f.seed_points);
+  request.set_max_edge_length(f.max_edge);
   if (absl::Status s = FillTimes(f.release_times, "--release-times",
                                  request.mutable_release_times());
       !s.ok())
@@ -251,6 +259,7 @@ int RunTimeSurfaces(CliContext& c, const std::string& dataset, const FamilyOptio
   }
   request.set_res_p(f.res_p);
   request.set_res_q(f.res_q);
+  request.set_max_edge_length(f.max_edge);
   if (absl::Status s = FillTimes(f.output_times, "--output-times", request.mutable_output_times());
       !s.ok())
     return Fail(s);
@@ -355,6 +364,7 @@ void AddFamilyVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs) {
             AddSeedLine(command, f);
             AddReleaseTimes(command, f);
             AddOutputTimes(command, f);
+            AddMaxEdge(command, f);
           });
   AddVerb(app, c, verbs, "time-surfaces",
           "time surfaces from a seeding patch released at --seed-time; one .vtp per "
@@ -369,6 +379,7 @@ void AddFamilyVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs) {
             command->add_option("--res-q", f.res_q, "points along --edge-q (>= 2); default 20");
             AddSeedTime(command, f);
             AddOutputTimes(command, f);
+            AddMaxEdge(command, f);
           });
 }
 

@@ -1,5 +1,6 @@
 // Verbs for the interactive stream: `interactive` turns the camera step by step over an open
-// Interact stream and writes the frames as numbered PNGs; `import` uploads a .vtp into a session.
+// Interact stream (or plays a script of camera and parameter changes, --steps) and writes the
+// frames as numbered PNGs; `import` uploads a .vtp into a session.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -11,8 +12,12 @@
 #include <sstream>
 #include <thread>
 
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
+#include "absl/strings/strip.h"
 #include "client/cpp/cli/cli_context.h"
+#include "client/cpp/cli/integral_options.h"
 
 namespace clearflow::cli {
 namespace {
@@ -28,7 +33,233 @@ struct InteractiveOptions {
   uint32_t width = 1024, height = 768;
   bool silhouettes = false, lines = false, legend = false;
   std::string out_dir;
+  std::string steps;  // script of changes, one request a line
 };
+
+// --- scripted steps ----------------------------------------------------------------------
+//
+// A steps file holds one request a line: KEY=VALUE changes applied to the current state, then
+// the request is sent. '#' starts a comment; a blank line re-sends the current state.
+//   camera:  azimuth=DEG elevation=DEG zoom=F
+//   live object (drawn as item "live/live", recomputed by the server when its recipe changes):
+//            kind=streamlines|stream-surface|pathlines|path-surface dataset=NAME
+//            rake=x0,y0,z0:x1,y1,z1 count=N (seeds on the rake; streamlines, path lines)
+//            seed=x,y,z (moves the rake's / seed line's midpoint there)
+//            seed-line=x0,y0,z0:x1,y1,z1 seed-points=N length=L (surfaces)
+//            time-step=K (field step) seed-time=T (path lines / surfaces) step=H max-steps=N
+//   style of the live item (or of the first --item without a live object):
+//            color-by=ARRAY color-map=NAME opacity=F
+
+struct LiveSpec {
+  std::string kind, dataset;
+  v1::Vec3 a, b;  // rake or seed line
+  uint32_t count = 1, seed_points = 0, time_step = 0, max_steps = 0;
+  double length = 0, step = 0, seed_time = NAN;
+};
+
+struct ScriptState {
+  v1::Camera camera;
+  bool has_live = false;
+  LiveSpec live;
+  v1::RenderItem style;  // color_by, color_map, opacity of the live (or first) item
+};
+
+v1::LiveObject ToLiveObject(const LiveSpec& l) {
+  v1::LiveObject o;
+  o.set_id("live");
+  v1::IntegrationParams params;
+  params.set_step(l.step);
+  params.set_max_steps(l.max_steps);
+  const bool rake = l.kind == "streamlines" || l.kind == "pathlines";
+  if (rake) {
+    *o.mutable_rake()->mutable_start() = l.a;
+    *o.mutable_rake()->mutable_end() = l.b;
+    o.mutable_rake()->set_count(l.count);
+  }
+  if (l.kind == "streamlines") {
+    v1::ComputeStreamlinesRequest* r = o.mutable_streamlines();
+    r->set_dataset(l.dataset);
+    r->set_step(l.time_step);
+    *r->mutable_params() = params;
+  } else if (l.kind == "pathlines") {
+    v1::ComputePathlinesRequest* r = o.mutable_pathlines();
+    r->set_dataset(l.dataset);
+    if (!std::isnan(l.seed_time)) r->set_seed_time(l.seed_time);
+    *r->mutable_params() = params;
+  } else if (l.kind == "stream-surface") {
+    v1::ComputeStreamSurfaceRequest* r = o.mutable_stream_surface();
+    r->set_dataset(l.dataset);
+    r->set_step(l.time_step);
+    *r->mutable_seed_start() = l.a;
+    *r->mutable_seed_end() = l.b;
+    r->set_seed_points(l.seed_points);
+    r->set_length(l.length);
+    *r->mutable_params() = params;
+  } else {
+    v1::ComputePathSurfaceRequest* r = o.mutable_path_surface();
+    r->set_dataset(l.dataset);
+    if (!std::isnan(l.seed_time)) r->set_seed_time(l.seed_time);
+    *r->mutable_seed_start() = l.a;
+    *r->mutable_seed_end() = l.b;
+    r->set_seed_points(l.seed_points);
+    r->set_length(l.length);
+    *r->mutable_params() = params;
+  }
+  return o;
+}
+
+// Applies one KEY=VALUE change; `recipe` / `style` say what the change touched.
+absl::Status ApplyChange(absl::string_view key, absl::string_view value, ScriptState& st,
+                         bool& recipe, bool& style) {
+  const std::string k(key), v(value);
+  auto number = [&](double* out) {
+    return absl::SimpleAtod(value, out)
+               ? absl::OkStatus()
+               : absl::InvalidArgumentError(absl::StrCat(k, "='", v, "' is not a number"));
+  };
+  auto count = [&](uint32_t* out) {
+    return absl::SimpleAtoi(value, out) ? absl::OkStatus()
+                                        : absl::InvalidArgumentError(absl::StrCat(
+                                              k, "='", v, "' is not a non-negative integer"));
+  };
+  double d;
+  if (k == "azimuth" || k == "elevation" || k == "zoom") {
+    if (absl::Status s = number(&d); !s.ok()) return s;
+    if (k == "azimuth") st.camera.set_azimuth_deg(d);
+    if (k == "elevation") st.camera.set_elevation_deg(d);
+    if (k == "zoom") st.camera.set_zoom(d);
+    return absl::OkStatus();
+  }
+  if (k == "color-by" || k == "color-map" || k == "opacity") {
+    style = true;
+    if (k == "color-by") st.style.set_color_by(v);
+    if (k == "color-map") st.style.set_color_map(v);
+    if (k == "opacity") {
+      if (absl::Status s = number(&d); !s.ok()) return s;
+      st.style.set_opacity(d);
+    }
+    return absl::OkStatus();
+  }
+  recipe = true;
+  LiveSpec& l = st.live;
+  if (k == "kind") {
+    if (v != "streamlines" && v != "stream-surface" && v != "pathlines" && v != "path-surface")
+      return absl::InvalidArgumentError(absl::StrCat(
+          "kind='", v, "': expected streamlines, stream-surface, pathlines or path-surface"));
+    st.has_live = true;
+    l.kind = v;
+    return absl::OkStatus();
+  }
+  if (k == "dataset") return l.dataset = v, absl::OkStatus();
+  if (k == "rake" || k == "seed-line") return ParseSeedLine(v, k, &l.a, &l.b);
+  if (k == "seed") {
+    auto p = ParsePoint(value, k);
+    if (!p.ok()) return p.status();
+    // Translate so that the midpoint lands on the point.
+    const double dx = p->x() - 0.5 * (l.a.x() + l.b.x()), dy = p->y() - 0.5 * (l.a.y() + l.b.y()),
+                 dz = p->z() - 0.5 * (l.a.z() + l.b.z());
+    for (v1::Vec3* e : {&l.a, &l.b}) {
+      e->set_x(e->x() + dx);
+      e->set_y(e->y() + dy);
+      e->set_z(e->z() + dz);
+    }
+    return absl::OkStatus();
+  }
+  if (k == "count") return count(&l.count);
+  if (k == "seed-points") return count(&l.seed_points);
+  if (k == "time-step") return count(&l.time_step);
+  if (k == "max-steps") return count(&l.max_steps);
+  if (k == "length") return number(&l.length);
+  if (k == "step") return number(&l.step);
+  if (k == "seed-time") return number(&l.seed_time);
+  recipe = false;
+  return absl::InvalidArgumentError(absl::StrCat(
+      "unknown key '", k, "' (camera: azimuth elevation zoom; style: color-by color-map "
+      "opacity; live object: kind dataset rake count seed seed-line seed-points length "
+      "time-step seed-time step max-steps)"));
+}
+
+// The items of the scene: the --item ones, then the live object's, styled as the script says.
+std::vector<v1::RenderItem> ScriptItems(const std::vector<v1::RenderItem>& fixed,
+                                        const ScriptState& st) {
+  std::vector<v1::RenderItem> items = fixed;
+  if (st.has_live) {
+    v1::RenderItem item;
+    item.set_object("live/live");
+    items.push_back(item);
+  }
+  if (!items.empty()) {
+    v1::RenderItem& target = st.has_live ? items.back() : items.front();
+    if (!st.style.color_by().empty()) target.set_color_by(st.style.color_by());
+    if (!st.style.color_map().empty()) target.set_color_map(st.style.color_map());
+    if (st.style.opacity() != 0) target.set_opacity(st.style.opacity());
+  }
+  return items;
+}
+
+// One request per script line. The first carries the scene; later ones carry the live object
+// only when its recipe changed and the items only when the style changed.
+absl::StatusOr<std::vector<v1::InteractRequest>> ReadSteps(
+    const std::string& path, const InteractiveOptions& o,
+    const std::vector<v1::RenderItem>& fixed) {
+  std::ifstream in(path);
+  if (!in) return absl::NotFoundError(absl::StrCat("cannot read steps file ", path));
+  ScriptState st;
+  st.camera.set_azimuth_deg(o.azimuth);
+  st.camera.set_elevation_deg(o.elevation);
+  st.camera.set_zoom(o.zoom);
+  std::vector<v1::InteractRequest> out;
+  std::string line;
+  int number = 0;
+  constexpr size_t kMaxSteps = 100'000;
+  while (std::getline(in, line)) {
+    ++number;
+    absl::string_view text = line;
+    if (size_t hash = text.find('#'); hash != absl::string_view::npos) text = text.substr(0, hash);
+    text = absl::StripAsciiWhitespace(text);
+    if (text.empty() && line.find('#') != std::string::npos) continue;  // a comment line
+    bool recipe = out.empty(), style = out.empty();
+    for (absl::string_view token : absl::StrSplit(text, ' ', absl::SkipWhitespace())) {
+      const size_t eq = token.find('=');
+      if (eq == absl::string_view::npos)
+        return absl::InvalidArgumentError(
+            absl::StrCat(path, ":", number, ": expected KEY=VALUE, got '", token, "'"));
+      if (absl::Status s = ApplyChange(token.substr(0, eq), token.substr(eq + 1), st, recipe,
+                                       style);
+          !s.ok())
+        return absl::InvalidArgumentError(absl::StrCat(path, ":", number, ": ", s.message()));
+    }
+    if (out.size() >= kMaxSteps)
+      return absl::InvalidArgumentError(
+          absl::StrCat(path, " holds more than ", kMaxSteps, " steps"));
+    v1::InteractRequest request;
+    if (out.empty()) {
+      request.set_session(o.session);
+      request.set_width(o.width);
+      request.set_height(o.height);
+    }
+    if (st.has_live && recipe) {
+      if (st.live.dataset.empty())
+        return absl::InvalidArgumentError(
+            absl::StrCat(path, ":", number, ": the live object needs dataset=NAME"));
+      *request.add_live() = ToLiveObject(st.live);
+    }
+    if (style || (recipe && out.empty()))
+      for (v1::RenderItem& item : ScriptItems(fixed, st)) {
+        item.set_legend(o.legend && !item.color_by().empty());
+        if (o.lines) item.set_line_style(v1::LINE_STYLE_LINE);
+        *request.add_items() = item;
+      }
+    *request.mutable_camera() = st.camera;
+    out.push_back(std::move(request));
+  }
+  if (out.empty()) return absl::InvalidArgumentError(absl::StrCat(path, " holds no step"));
+  if (out.front().items_size() == 0)
+    return absl::InvalidArgumentError(absl::StrCat(
+        path, ": nothing to draw: give --item or define a live object (kind=... dataset=...) "
+              "on the first line"));
+  return out;
+}
 
 // Nearest-rank percentile of a sorted, non-empty vector.
 double Percentile(const std::vector<double>& sorted, double p) {
@@ -39,16 +270,41 @@ double Percentile(const std::vector<double>& sorted, double p) {
 int RunInteractive(CliContext& c, const InteractiveOptions& o) {
   if (o.frames < 1) return Fail(absl::InvalidArgumentError("--frames must be >= 1"));
   if (!(o.rate_hz >= 0)) return Fail(absl::InvalidArgumentError("--rate must be >= 0"));
-  v1::InteractRequest first;
-  first.set_session(o.session);
+  if (o.items.empty() && o.steps.empty())
+    return Fail(absl::InvalidArgumentError("--item is required (or --steps with a live object)"));
+  std::vector<v1::RenderItem> fixed;
   for (const std::string& spec : o.items) {
     auto item = ParseRenderItem(spec, o.legend);
     if (!item.ok()) return Fail(item.status());
     if (o.lines) item->set_line_style(v1::LINE_STYLE_LINE);
-    *first.add_items() = *item;
+    fixed.push_back(*item);
   }
-  first.set_width(o.width);
-  first.set_height(o.height);
+  std::vector<v1::InteractRequest> requests;
+  if (!o.steps.empty()) {
+    auto steps = ReadSteps(o.steps, o, fixed);
+    if (!steps.ok()) return Fail(steps.status());
+    requests = std::move(*steps);
+  } else {
+    for (int i = 0; i < o.frames; ++i) {
+      v1::InteractRequest request;
+      if (i == 0) {  // later requests keep the scene and size
+        request.set_session(o.session);
+        for (const v1::RenderItem& item : fixed) *request.add_items() = item;
+        request.set_width(o.width);
+        request.set_height(o.height);
+      }
+      v1::Camera* camera = request.mutable_camera();
+      camera->set_azimuth_deg(o.azimuth + i * o.azimuth_step);
+      camera->set_elevation_deg(o.elevation);
+      camera->set_zoom(o.zoom);
+      requests.push_back(std::move(request));
+    }
+  }
+  for (size_t i = 0; i < requests.size(); ++i) {
+    requests[i].set_request_id(uint64_t(i) + 1);
+    requests[i].set_silhouettes(o.silhouettes);
+  }
+  const int num_requests = int(requests.size());
   if (!o.out_dir.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(o.out_dir, ec);
@@ -58,27 +314,19 @@ int RunInteractive(CliContext& c, const InteractiveOptions& o) {
   }
 
   std::unique_ptr<client::InteractStream> stream = c.Client().Interact();
-  std::vector<Clock::time_point> sent(size_t(o.frames));
+  std::vector<Clock::time_point> sent(requests.size());
   std::mutex sent_mu;  // the writer stamps, the reader reads the stamps
   std::thread writer([&] {
     const auto start = Clock::now();
-    for (int i = 0; i < o.frames; ++i) {
+    for (int i = 0; i < num_requests; ++i) {
       if (o.rate_hz > 0)
         std::this_thread::sleep_until(start + std::chrono::duration_cast<Clock::duration>(
                                                   std::chrono::duration<double>(i / o.rate_hz)));
-      v1::InteractRequest request;
-      if (i == 0) request = first;  // later requests keep the scene and size
-      request.set_request_id(uint64_t(i) + 1);
-      request.set_silhouettes(o.silhouettes);
-      v1::Camera* camera = request.mutable_camera();
-      camera->set_azimuth_deg(o.azimuth + i * o.azimuth_step);
-      camera->set_elevation_deg(o.elevation);
-      camera->set_zoom(o.zoom);
       {
         std::lock_guard<std::mutex> lock(sent_mu);
         sent[size_t(i)] = Clock::now();
       }
-      if (!stream->Write(request)) return;  // the server ended the stream (its status follows)
+      if (!stream->Write(requests[size_t(i)])) return;  // the server ended the stream
     }
     stream->WritesDone();
   });
@@ -97,7 +345,7 @@ int RunInteractive(CliContext& c, const InteractiveOptions& o) {
     const uint64_t id = frame.request_id();
     {
       std::lock_guard<std::mutex> lock(sent_mu);
-      if (id >= 1 && id <= uint64_t(o.frames))
+      if (id >= 1 && id <= uint64_t(num_requests))
         for (uint64_t r = answered + 1; r <= id; ++r)
           latencies.push_back(std::chrono::duration<double>(arrival - sent[r - 1]).count());
     }
@@ -120,6 +368,7 @@ int RunInteractive(CliContext& c, const InteractiveOptions& o) {
                       {"compute_seconds", frame.compute_seconds()},
                       {"render_seconds", frame.render_seconds()},
                       {"encode_seconds", frame.encode_seconds()},
+                      {"recomputed", frame.recomputed()},
                       {"out", path}});
   }
   writer.join();
@@ -135,7 +384,7 @@ int RunInteractive(CliContext& c, const InteractiveOptions& o) {
       count > 0 ? std::chrono::duration<double>(last_arrival - sent.front()).count() : 0;
   const double fps = span > 0 ? count / span : 0;
   if (c.json_output) {
-    std::cout << json{{"requests", o.frames},       {"frames", count},
+    std::cout << json{{"requests", num_requests},       {"frames", count},
                       {"dropped", dropped},         {"last_request_id", answered},
                       {"latency_p50_seconds", p50}, {"latency_p99_seconds", p99},
                       {"frames_per_second", fps},   {"per_frame", frames}}
@@ -145,7 +394,7 @@ int RunInteractive(CliContext& c, const InteractiveOptions& o) {
     std::printf(
         "%d requests -> %d frames (%llu coalesced away)%s%s; latency p50 %.3f s, p99 "
         "%.3f s; %.2f frames/s\n",
-        o.frames, count, (unsigned long long)dropped, o.out_dir.empty() ? "" : " in ",
+        num_requests, count, (unsigned long long)dropped, o.out_dir.empty() ? "" : " in ",
         o.out_dir.c_str(), p50, p99, fps);
   }
   return 0;
@@ -185,8 +434,7 @@ void AddInteractiveVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs)
     command->add_option("--session", o->session, "sessions/ID the objects belong to");
     command
         ->add_option("--item", o->items,
-                     "OBJECT[:COLOR_BY[:COLOR_MAP[:OPACITY]]] (repeatable), as for render")
-        ->required();
+                     "OBJECT[:COLOR_BY[:COLOR_MAP[:OPACITY]]] (repeatable), as for render");
     command->add_option("--frames", o->frames, "camera steps to send")->capture_default_str();
     command->add_option("--azimuth", o->azimuth, "first azimuth, degrees")->capture_default_str();
     command->add_option("--azimuth-step", o->azimuth_step, "degrees per step")
@@ -201,6 +449,13 @@ void AddInteractiveVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs)
     command->add_flag("--lines", o->lines, "draw curves as illuminated lines");
     command->add_flag("--legend", o->legend, "colour legend for each coloured item");
     command->add_option("--out-dir", o->out_dir, "write frame_0001.png ... here");
+    command->add_option(
+        "--steps", o->steps,
+        "script of changes, one request a line of KEY=VALUE: azimuth elevation zoom (camera); "
+        "color-by color-map opacity (style); kind=streamlines|stream-surface|pathlines|"
+        "path-surface dataset rake count seed seed-line seed-points length time-step seed-time "
+        "step max-steps (a live object the server recomputes when they change); replaces "
+        "--frames and --azimuth-step");
     AddJsonFlag(command, c);
     verbs.push_back({command, [&c, o] { return RunInteractive(c, *o); }});
   }

@@ -21,7 +21,8 @@ Every error is a clearflow.ClearFlowError with .code (grpc.StatusCode) and .mess
 """
 from clearflow.errors import ClearFlowError
 from clearflow.client import (ArrayInfo, Client, Dataset, DatasetSummary, Stats)
-from clearflow.interact import Frame, View
+from clearflow.families import FamilyMember, FamilyResult, TimeRange
+from clearflow.interact import Frame, Live, View
 from clearflow.render import COLOR_MAPS, Camera, RenderItem
 from clearflow.results import (ObjectInfo, Pick, RenderResult, SessionInfo, StreamlinesResult,
                                StreamSurfaceResult)
@@ -31,4 +32,4 @@ from clearflow.progress import Progress
 __all__ = ["ArrayInfo", "COLOR_MAPS", "Camera", "ClearFlowError", "Client", "Dataset",
            "DatasetSummary", "Frame", "ObjectInfo", "Pick", "RenderItem", "RenderResult", "Session",
            "SessionInfo", "Stats", "StreamSurfaceResult", "StreamlinesResult", "View",
-           "Progress"]
+           "FamilyMember", "FamilyResult", "Live", "TimeRange", "Progress"]

@@ -11,6 +11,7 @@ import grpc
 from clearflow import interact, params, progress
 from clearflow import render as render_args
 from clearflow.errors import ClearFlowError, from_rpc_error
+from clearflow.families import FamilyCalls
 from clearflow.results import (Pick, RenderResult, StreamlinesResult, StreamSurfaceResult,
                                write)
 from clearflow.session import Session
@@ -70,7 +71,7 @@ _KINDS = {pb.ARRAY_KIND_SCALAR: "scalar", pb.ARRAY_KIND_VECTOR: "vector",
           pb.ARRAY_KIND_TENSOR: "tensor"}
 
 
-class Client:
+class Client(FamilyCalls):
     """Connection to one clearflow-server.
 
     Every method raises clearflow.ClearFlowError on a server error (and on an argument the

@@ -175,26 +175,29 @@ class FamilyCalls:
 
     def streak_surface(self, dataset: str, seed_start, seed_end, release_times, output_times,
                        seed_points: int = 0, step: float = 0.0, integrator: str = "rk4",
-                       max_steps: int = 0, session=None, *,
+                       max_steps: int = 0, session=None, *, max_edge_length: float = 0.0,
                        keep_geometry: bool = True) -> FamilyResult:
         """ComputeStreakSurfaces: the seeding line releases a row of particles at each
         release time; one triangle mesh per output time, point arrays q, release_time, time,
-        alive, velocity, normals."""
+        alive, velocity, normals. max_edge_length > 0 inserts seeds along the line (at the
+        seed time, in every member) where neighbours end farther apart."""
         return _family(self._call("ComputeStreakSurfaces", pb.ComputeStreakSurfacesRequest(
             dataset=dataset, seed_start=params.vec3(seed_start, "seed_start"),
             seed_end=params.vec3(seed_end, "seed_end"), seed_points=seed_points,
             release_times=time_list(release_times, "release_times"),
             output_times=time_list(output_times, "output_times"),
             params=_params(step, integrator, max_steps), session=params.session_name(session),
-            omit_geometry=not keep_geometry)))
+            omit_geometry=not keep_geometry, max_edge_length=max_edge_length)))
 
     def time_surfaces(self, dataset: str, origin, edge_p, edge_q, output_times,
                       res: Sequence[int] = (0, 0), seed_time: Optional[float] = None,
                       step: float = 0.0, integrator: str = "rk4", max_steps: int = 0,
-                      session=None, *, keep_geometry: bool = True) -> FamilyResult:
+                      session=None, *, max_edge_length: float = 0.0,
+                      keep_geometry: bool = True) -> FamilyResult:
         """ComputeTimeSurfaces: the patch origin + p edge_p + q edge_q (res = points per
         edge, 0 = 20) released at seed_time; one mesh per output time, every member with the
-        same vertices in the same order; point arrays p, q, time, alive, velocity, normals."""
+        same vertices in the same order; point arrays p, q, time, alive, velocity, normals.
+        max_edge_length > 0 refines by whole grid lines inserted at the seed time."""
         res_p, res_q = (int(v) for v in res)
         return _family(self._call("ComputeTimeSurfaces", pb.ComputeTimeSurfacesRequest(
             dataset=dataset, origin=params.vec3(origin, "origin"),
@@ -202,4 +205,4 @@ class FamilyCalls:
             res_p=res_p, res_q=res_q, **_optional(seed_time=seed_time),
             output_times=time_list(output_times, "output_times"),
             params=_params(step, integrator, max_steps), session=params.session_name(session),
-            omit_geometry=not keep_geometry)))
+            omit_geometry=not keep_geometry, max_edge_length=max_edge_length)))

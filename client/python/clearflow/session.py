@@ -106,6 +106,32 @@ class Session:
         """
         return self._client._interact(self, views, items)
 
+    # Time-dependent structures (clearflow.families): Client's methods with session=self;
+    # every family member is kept as an object (FamilyMember.object).
+    def pathlines(self, dataset: str, seeds, **kwargs):
+        return self._client.pathlines(dataset, seeds, session=self, **kwargs)
+
+    def path_surface(self, dataset: str, seed_start, seed_end, length: float, **kwargs):
+        return self._client.path_surface(dataset, seed_start, seed_end, length, session=self,
+                                         **kwargs)
+
+    def streaklines(self, dataset: str, seeds, release_times, output_times, **kwargs):
+        return self._client.streaklines(dataset, seeds, release_times, output_times,
+                                        session=self, **kwargs)
+
+    def timelines(self, dataset: str, seed_start, seed_end, output_times, **kwargs):
+        return self._client.timelines(dataset, seed_start, seed_end, output_times, session=self,
+                                      **kwargs)
+
+    def streak_surface(self, dataset: str, seed_start, seed_end, release_times, output_times,
+                       **kwargs):
+        return self._client.streak_surface(dataset, seed_start, seed_end, release_times,
+                                           output_times, session=self, **kwargs)
+
+    def time_surfaces(self, dataset: str, origin, edge_p, edge_q, output_times, **kwargs):
+        return self._client.time_surfaces(dataset, origin, edge_p, edge_q, output_times,
+                                          session=self, **kwargs)
+
     @staticmethod
     def _object(name) -> str:
         return params.object_name(name)
