@@ -184,6 +184,9 @@ absl::Status AddPolylines(size_t index, const Polylines& pl, PreparedSceneImpl& 
     if (tris.empty()) return absl::OkStatus();
     for (const Vec3f& p : pos) bounds.Add(p);
     out.meshes.push_back(UploadMesh(pos, nrm, sc, tris, paint));
+    // The tube's normal turns by 360 / sides degrees across one triangle: per-vertex lighting
+    // would show however thin the tube is (as for glyphs), so tubes stay lit per pixel.
+    out.meshes.back().extent.vertex_lighting_ok = false;
     triangles += tris.size();
     return absl::OkStatus();
   }

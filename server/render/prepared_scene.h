@@ -33,6 +33,7 @@ struct Paint {
 struct Extent {
   Vec3f lo = Vec3f::Zero(), hi = Vec3f::Zero();
   double mean_triangle_area = 0;  // world units^2
+  bool vertex_lighting_ok = true;  // false for coarse-in-angle shapes (tubes)
 };
 
 struct MeshDraw {

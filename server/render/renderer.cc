@@ -445,7 +445,8 @@ absl::StatusOr<Frame> Renderer::Render(const PreparedScene& base, const Camera& 
   vertex_lit.reserve(scene.meshes.size() + scene.glyphs.size());
   for (const MeshDraw& m : scene.meshes) {
     const Extent& e = m.extent;
-    vertex_lit.push_back(UseVertexLighting(s.lighting, e.mean_triangle_area, PixelsPerUnit(e.lo, e.hi, view, proj, h)));
+    const Lighting mode = e.vertex_lighting_ok || s.lighting == Lighting::kPerVertex ? s.lighting : Lighting::kPerPixel;
+    vertex_lit.push_back(UseVertexLighting(mode, e.mean_triangle_area, PixelsPerUnit(e.lo, e.hi, view, proj, h)));
   }
   im.DrawItems(scene, false, view, proj, cam, range, s, vertex_lit);
   if (samples > 1) {

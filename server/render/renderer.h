@@ -42,7 +42,7 @@ struct RenderSettings {
   Rgba silhouette_color = Rgba(0.08f, 0.08f, 0.1f, 0.9f);
   float ambient = 0.22f, specular = 0.35f, shininess = 48.0f;
   // Per-pixel or per-vertex lighting of meshes and glyphs; kAuto lights per vertex only objects
-  // whose triangles are below ~2 px on screen (shading_rate.h), where the images agree.
+  // whose triangles are below ~8 px on screen (shading_rate.h), where the images agree.
   Lighting lighting = Lighting::kAuto;
   bool read_depth = false;
   // Near / far planes come from the scene bounds; objects behind the eye are clipped.

@@ -11,7 +11,8 @@
 
 namespace clearflow::render {
 
-// Applies to meshes (surfaces, tubes). Glyphs and lines are always lit per pixel: glyph unit
+// Applies to meshes; under kAuto not to tubes (their normal turns 360 / sides degrees across a
+// triangle). Glyphs and lines are always lit per pixel: glyph unit
 // shapes are coarse (4-10 sides), so the normal turns by 36-90 degrees across one triangle and
 // per-vertex lighting changes the image however small the glyph is (tried on the 28^3 dense-arrow
 // golden: PSNR 28 dB, 7% of the pixels off by > 24/255; 100k bench arrows: 26 dB). Isosurfaces and
@@ -22,10 +23,11 @@ enum class Lighting {
   kPerVertex  // always per vertex
 };
 
-// Mean projected triangle area, in pixels, under which kAuto lights per vertex. 2 px: on the 1 M
-// triangle bench mesh (0.5-1 px per triangle) per-vertex and per-pixel frames differ by < 1/255
-// on > 99% of the pixels (README, "Shading rate").
-inline constexpr double kVertexLightingMaxPixels = 2.0;
+// Mean projected triangle area, in pixels, under which kAuto lights per vertex (triangles below
+// ~3-4 px on a side). Measured, per-vertex vs per-pixel frame at 1024x768: the anchor's 1.02 M
+// triangle isosurface (estimate ~1 px) differs in 14 of 786,432 pixels by more than 1/255 (PSNR
+// 76 dB); the 146k-triangle speed = 2 contour (estimate 6.7 px) in 0.03% of the pixels (64 dB).
+inline constexpr double kVertexLightingMaxPixels = 8.0;
 
 // Pixels per world unit at the nearest point of the box [lo, hi] (the largest magnification any of
 // its triangles gets): focal length in pixels / nearest view depth for a perspective projection,

@@ -145,14 +145,19 @@ TEST(ShadingRate, VertexLightingOfATinyTriangleMeshMatchesPixelLighting) {
   }
 }
 
-TEST(ShadingRate, AutoKeepsPixelLightingForCoarseMeshesAndGlyphs) {
+TEST(ShadingRate, AutoKeepsPixelLightingForCoarseMeshesTubesAndGlyphs) {
   CLEARFLOW_REQUIRE_RENDERER(r);
-  // Coarse torus (9,216 triangles of ~ 10 px): vertex lighting would show, kAuto must not use it.
-  Views torus(r, LitTorusScene());
+  // Coarse torus (2,304 triangles of ~ 100 px): vertex lighting would show, kAuto must not use it.
+  render::Scene coarse_torus;
+  coarse_torus.meshes.push_back(render::MakeTorus(Vec3f::Zero(), 1.0f, 0.38f, 48, 24));
+  Views torus(r, coarse_torus);
   const render::Image per_pixel = torus.Render(render::Lighting::kPerPixel);
   EXPECT_EQ(Compare(torus.Render(render::Lighting::kAuto), per_pixel, 0).bad_ratio, 0.0);
   const Comparison coarse = Compare(torus.Render(render::Lighting::kPerVertex), per_pixel, 4);
   EXPECT_GT(coarse.bad_ratio, 1e-3) << "the coarse torus should look different per vertex: " << coarse.ToString();
+  // Tubes (a polyline style) and lit lines stay per pixel under kAuto, thin as they are.
+  Views lines(r, LinesScene());
+  EXPECT_EQ(Compare(lines.Render(render::Lighting::kAuto), lines.Render(render::Lighting::kPerPixel), 0).bad_ratio, 0.0);
   // Dense glyphs stay per pixel under kAuto.
   Views arrows(r, ArrowFieldScene(12));
   EXPECT_EQ(Compare(arrows.Render(render::Lighting::kAuto), arrows.Render(render::Lighting::kPerPixel), 0).bad_ratio,
