@@ -2,7 +2,7 @@
 // scenes (anchors/vtk/RESULTS.md rows 4a-4c), time to first frame and PNG encode time.
 //   clearflow_render_bench [--frames N] [--case all|glyphs|mesh|oit|png|ttff|one|expanded] [--png-dir D]
 //                          [--mesh-raw F] [--points-raw F]   (the anchor's own geometry, see below)
-//                          [--lighting auto|pixel|vertex] [--size WxH]
+//                          [--lighting auto|pixel|vertex] [--size WxH] [--gradient]
 // `--case ttff` is meant to run in a fresh process: it times context creation + shader
 // compilation + scene upload + the first frame, from the start of main().
 #include <time.h>
@@ -183,6 +183,7 @@ const char* g_png_dir = nullptr;  // --png-dir: save the last frame of each case
 
 int g_width = 1024, g_height = 768;
 clearflow::render::Lighting g_lighting = clearflow::render::Lighting::kAuto;  // --lighting auto|pixel|vertex
+bool g_gradient = false;  // --gradient: the default gradient background (what the server draws)
 int g_msaa = 0;  // the VTK anchors ran without MSAA; --case msaa measures 4x  // --size WxH (diagnostics: fill- vs vertex-bound)
 
 RenderSettings Settings() {
@@ -191,7 +192,7 @@ RenderSettings Settings() {
   s.height = g_height;
   s.msaa_samples = g_msaa;
   s.lighting = g_lighting;
-  s.background_top = s.background_bottom = {0.1f, 0.1f, 0.15f, 1};
+  if (!g_gradient) s.background_top = s.background_bottom = {0.1f, 0.1f, 0.15f, 1};
   return s;
 }
 
@@ -248,6 +249,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--mesh-raw") && i + 1 < argc) g_mesh_raw = argv[++i];
     else if (!std::strcmp(argv[i], "--size") && i + 1 < argc) std::sscanf(argv[++i], "%dx%d", &g_width, &g_height);
     else if (!std::strcmp(argv[i], "--points-raw") && i + 1 < argc) g_points_raw = argv[++i];
+    else if (!std::strcmp(argv[i], "--gradient")) g_gradient = true;
     else if (!std::strcmp(argv[i], "--lighting") && i + 1 < argc) {
       const std::string mode = argv[++i];
       g_lighting = mode == "pixel"    ? clearflow::render::Lighting::kPerPixel
