@@ -98,9 +98,13 @@ grpc::Status ClearFlowServiceImpl::Serve(grpc::ServerContext* context, const Cal
   });
   if (!admitted.ok()) status = admitted;
   // A cancelled call past its deadline is what the client sees as DEADLINE_EXCEEDED; say so
-  // in the log and the operation record too.
+  // in the log and the operation record too. The client's own deadline timer fires first and
+  // cancels the call slightly before the server's copy of the deadline (the server counts the
+  // grpc-timeout from when the request arrived), so a cancel within kDeadlineSlack of it is
+  // the deadline too (seen in CI: cancelled ~ms before the server-side deadline).
+  constexpr auto kDeadlineSlack = std::chrono::milliseconds(250);
   if (status.code() == absl::StatusCode::kCancelled &&
-      context->deadline() <= std::chrono::system_clock::now())
+      context->deadline() <= std::chrono::system_clock::now() + kDeadlineSlack)
     status = absl::DeadlineExceededError(
         absl::StrCat("deadline exceeded (", status.message(), ")"));
   size_t bytes_out = call.bytes_out();
