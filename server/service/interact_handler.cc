@@ -28,7 +28,9 @@
 #include "absl/strings/str_cat.h"
 #include "common/status/status_macros.h"
 #include "server/render/image.h"
+#include "server/service/call.h"
 #include "server/service/clearflow_service.h"
+#include "server/service/operation_registry.h"
 #include "server/service/latest_wins.h"
 #include "server/service/scene_builder.h"
 #include "server/service/status_convert.h"
@@ -340,6 +342,12 @@ absl::Status ApplyRake(const v1::SeedRake& rake, Request& request) {
   return absl::OkStatus();
 }
 
+// The unary handlers take a Call (stage marks + the control they pass to the algorithms); a
+// live object's Call polls the stream's control, which is cancelled when the stream ends.
+OperationControl::CancelCheck LiveCancelCheck(const OperationControl* stream_control) {
+  return [stream_control] { return IsCancelled(stream_control); };
+}
+
 }  // namespace
 
 grpc::ServerBidiReactor<v1::InteractRequest, v1::Frame>* ClearFlowServiceImpl::Interact(
@@ -355,7 +363,9 @@ grpc::ServerBidiReactor<v1::InteractRequest, v1::Frame>* ClearFlowServiceImpl::I
         request.set_session(session);
         request.set_omit_geometry(true);
         v1::ComputeStreamlinesResponse response;
-        RETURN_IF_ERROR(HandleStreamlines(request, response));
+        Operation operation("live", "InteractLiveStreamlines", LiveCancelCheck(control));
+        Call call(operation);  // so that ending the stream stops the tracing too
+        RETURN_IF_ERROR(HandleStreamlines(request, response, &call));
         return response.object();
       }
       case v1::LiveObject::kStreamSurface: {
@@ -363,7 +373,9 @@ grpc::ServerBidiReactor<v1::InteractRequest, v1::Frame>* ClearFlowServiceImpl::I
         request.set_session(session);
         request.set_omit_geometry(true);
         v1::ComputeStreamSurfaceResponse response;
-        RETURN_IF_ERROR(HandleStreamSurface(request, response));
+        Operation operation("live", "InteractLiveStreamSurface", LiveCancelCheck(control));
+        Call call(operation);
+        RETURN_IF_ERROR(HandleStreamSurface(request, response, &call));
         return response.object();
       }
       case v1::LiveObject::kPathlines: {
