@@ -16,6 +16,7 @@
 #include "absl/strings/strip.h"
 #include "client/cpp/cli/cli_context.h"
 #include "client/cpp/cli/integral_options.h"
+#include "common/status/status_macros.h"
 
 namespace clearflow::cli {
 namespace {
@@ -146,19 +147,37 @@ void SetSeedTime(const FamilyOptions& f, Request& request) {
 }
 
 absl::Status FillTimes(const std::string& text, const char* option, v1::TimeList* list) {
-  auto parsed = ParseTimeList(text, option);
-  if (!parsed.ok()) return parsed.status();
-  *list = *parsed;
+  ASSIGN_OR_RETURN(*list, ParseTimeList(text, option));
   return absl::OkStatus();
+}
+
+template <typename Request>
+absl::Status FillSeedLine(const FamilyOptions& f, Request& request) {
+  RETURN_IF_ERROR(ParseSeedLine(f.seed_line, "--seed-line", request.mutable_seed_start(),
+                                request.mutable_seed_end()));
+  request.set_seed_points(f.seed_points);
+  return absl::OkStatus();
+}
+
+// What every verb does before sending: check --out/--session, fill the common fields, then
+// the verb's own (`fill`, whose errors name the option). One error path for all of them.
+template <typename Request, typename Fill>
+absl::Status PrepareRequest(const std::string& dataset, const IntegrationOptions& o,
+                            Request& request, Fill fill) {
+  RETURN_IF_ERROR(CheckOutput(o));
+  FillCommonFields(dataset, o, request);
+  return fill();
 }
 
 int RunPathlines(CliContext& c, const std::string& dataset, const FamilyOptions& f,
                  const IntegrationOptions& o) {
-  if (absl::Status s = CheckOutput(o); !s.ok()) return Fail(s);
   v1::ComputePathlinesRequest request;
-  FillCommonFields(dataset, o, request);
-  SetSeedTime(f, request);
-  if (absl::Status s = ReadSeedsCsv(f.seeds, request.mutable_seeds()); !s.ok()) return Fail(s);
+  if (absl::Status s = PrepareRequest(dataset, o, request, [&] {
+        SetSeedTime(f, request);
+        return ReadSeedsCsv(f.seeds, request.mutable_seeds());
+      });
+      !s.ok())
+    return Fail(s);
   auto r = c.Client().ComputePathlines(request);
   if (!r.ok()) return Fail(r.status());
   return PrintCurves(c, dataset, "path lines", o, *r);
@@ -166,18 +185,17 @@ int RunPathlines(CliContext& c, const std::string& dataset, const FamilyOptions&
 
 int RunPathSurface(CliContext& c, const std::string& dataset, const FamilyOptions& f,
                    const IntegrationOptions& o) {
-  if (absl::Status s = CheckOutput(o); !s.ok()) return Fail(s);
   v1::ComputePathSurfaceRequest request;
-  FillCommonFields(dataset, o, request);
-  SetSeedTime(f, request);
-  if (absl::Status s = ParseSeedLine(f.seed_line, "--seed-line", request.mutable_seed_start(),
-                                     request.mutable_seed_end());
+  if (absl::Status s = PrepareRequest(dataset, o, request, [&] {
+        SetSeedTime(f, request);
+        RETURN_IF_ERROR(FillSeedLine(f, request));
+        request.set_length(f.length);
+        request.set_front_advance(f.front == "time" ? v1::FRONT_ADVANCE_TIME
+                                                    : v1::FRONT_ADVANCE_ARC_LENGTH);
+        return absl::OkStatus();
+      });
       !s.ok())
     return Fail(s);
-  request.set_seed_points(f.seed_points);
-  request.set_length(f.length);
-  request.set_front_advance(f.front == "time" ? v1::FRONT_ADVANCE_TIME
-                                              : v1::FRONT_ADVANCE_ARC_LENGTH);
   auto r = c.Client().ComputePathSurface(request);
   if (!r.ok()) return Fail(r.status());
   return PrintSurface(c, dataset, "path surface", o, *r);
@@ -185,15 +203,13 @@ int RunPathSurface(CliContext& c, const std::string& dataset, const FamilyOption
 
 int RunStreaklines(CliContext& c, const std::string& dataset, const FamilyOptions& f,
                    const IntegrationOptions& o) {
-  if (absl::Status s = CheckOutput(o); !s.ok()) return Fail(s);
   v1::ComputeStreaklinesRequest request;
-  FillCommonFields(dataset, o, request);
-  if (absl::Status s = ReadSeedsCsv(f.seeds, request.mutable_seeds()); !s.ok()) return Fail(s);
-  if (absl::Status s = FillTimes(f.release_times, "--release-times",
-                                 request.mutable_release_times());
-      !s.ok())
-    return Fail(s);
-  if (absl::Status s = FillTimes(f.output_times, "--output-times", request.mutable_output_times());
+  if (absl::Status s = PrepareRequest(dataset, o, request, [&] {
+        RETURN_IF_ERROR(ReadSeedsCsv(f.seeds, request.mutable_seeds()));
+        RETURN_IF_ERROR(
+            FillTimes(f.release_times, "--release-times", request.mutable_release_times()));
+        return FillTimes(f.output_times, "--output-times", request.mutable_output_times());
+      });
       !s.ok())
     return Fail(s);
   auto r = c.Client().ComputeStreaklines(request);
@@ -203,16 +219,12 @@ int RunStreaklines(CliContext& c, const std::string& dataset, const FamilyOption
 
 int RunTimelines(CliContext& c, const std::string& dataset, const FamilyOptions& f,
                  const IntegrationOptions& o) {
-  if (absl::Status s = CheckOutput(o); !s.ok()) return Fail(s);
   v1::ComputeTimelinesRequest request;
-  FillCommonFields(dataset, o, request);
-  SetSeedTime(f, request);
-  if (absl::Status s = ParseSeedLine(f.seed_line, "--seed-line", request.mutable_seed_start(),
-                                     request.mutable_seed_end());
-      !s.ok())
-    return Fail(s);
-  request.set_seed_points(f.seed_points);
-  if (absl::Status s = FillTimes(f.output_times, "--output-times", request.mutable_output_times());
+  if (absl::Status s = PrepareRequest(dataset, o, request, [&] {
+        SetSeedTime(f, request);
+        RETURN_IF_ERROR(FillSeedLine(f, request));
+        return FillTimes(f.output_times, "--output-times", request.mutable_output_times());
+      });
       !s.ok())
     return Fail(s);
   auto r = c.Client().ComputeTimelines(request);
@@ -222,20 +234,14 @@ int RunTimelines(CliContext& c, const std::string& dataset, const FamilyOptions&
 
 int RunStreakSurface(CliContext& c, const std::string& dataset, const FamilyOptions& f,
                      const IntegrationOptions& o) {
-  if (absl::Status s = CheckOutput(o); !s.ok()) return Fail(s);
   v1::ComputeStreakSurfacesRequest request;
-  FillCommonFields(dataset, o, request);
-  if (absl::Status s = ParseSeedLine(f.seed_line, "--seed-line", request.mutable_seed_start(),
-                                     request.mutable_seed_end());
-      !s.ok())
-    return Fail(s);
-  request.set_seed_points(f.seed_points);
-  request.set_max_edge_length(f.max_edge);
-  if (absl::Status s = FillTimes(f.release_times, "--release-times",
-                                 request.mutable_release_times());
-      !s.ok())
-    return Fail(s);
-  if (absl::Status s = FillTimes(f.output_times, "--output-times", request.mutable_output_times());
+  if (absl::Status s = PrepareRequest(dataset, o, request, [&] {
+        RETURN_IF_ERROR(FillSeedLine(f, request));
+        request.set_max_edge_length(f.max_edge);
+        RETURN_IF_ERROR(
+            FillTimes(f.release_times, "--release-times", request.mutable_release_times()));
+        return FillTimes(f.output_times, "--output-times", request.mutable_output_times());
+      });
       !s.ok())
     return Fail(s);
   auto r = c.Client().ComputeStreakSurfaces(request);
@@ -245,22 +251,20 @@ int RunStreakSurface(CliContext& c, const std::string& dataset, const FamilyOpti
 
 int RunTimeSurfaces(CliContext& c, const std::string& dataset, const FamilyOptions& f,
                     const IntegrationOptions& o) {
-  if (absl::Status s = CheckOutput(o); !s.ok()) return Fail(s);
   v1::ComputeTimeSurfacesRequest request;
-  FillCommonFields(dataset, o, request);
-  SetSeedTime(f, request);
-  for (const auto& [text, option, target] :
-       {std::tuple{&f.origin, "--origin", request.mutable_origin()},
-        std::tuple{&f.edge_p, "--edge-p", request.mutable_edge_p()},
-        std::tuple{&f.edge_q, "--edge-q", request.mutable_edge_q()}}) {
-    auto point = ParsePoint(*text, option);
-    if (!point.ok()) return Fail(point.status());
-    *target = *point;
-  }
-  request.set_res_p(f.res_p);
-  request.set_res_q(f.res_q);
-  request.set_max_edge_length(f.max_edge);
-  if (absl::Status s = FillTimes(f.output_times, "--output-times", request.mutable_output_times());
+  if (absl::Status s = PrepareRequest(dataset, o, request, [&] {
+        SetSeedTime(f, request);
+        for (const auto& [text, option, target] :
+             {std::tuple{&f.origin, "--origin", request.mutable_origin()},
+              std::tuple{&f.edge_p, "--edge-p", request.mutable_edge_p()},
+              std::tuple{&f.edge_q, "--edge-q", request.mutable_edge_q()}}) {
+          ASSIGN_OR_RETURN(*target, ParsePoint(*text, option));
+        }
+        request.set_res_p(f.res_p);
+        request.set_res_q(f.res_q);
+        request.set_max_edge_length(f.max_edge);
+        return FillTimes(f.output_times, "--output-times", request.mutable_output_times());
+      });
       !s.ok())
     return Fail(s);
   auto r = c.Client().ComputeTimeSurfaces(request);
