@@ -354,8 +354,8 @@ grpc::ServerBidiReactor<v1::InteractRequest, v1::Frame>* ClearFlowServiceImpl::I
     grpc::CallbackServerContext*) {
   // Live objects are computed by the same handlers as the unary calls (same validation and
   // messages), stored in the stream's session without sending geometry back.
-  LiveCompute compute = [this](const v1::LiveObject& object, const std::string& session,
-                               const OperationControl* control) -> absl::StatusOr<std::string> {
+  LiveCompute compute_here = [this](const v1::LiveObject& object, const std::string& session,
+                                    const OperationControl* control) -> absl::StatusOr<std::string> {
     switch (object.recipe_case()) {
       case v1::LiveObject::kStreamlines: {
         v1::ComputeStreamlinesRequest request = object.streamlines();
@@ -399,6 +399,17 @@ grpc::ServerBidiReactor<v1::InteractRequest, v1::Frame>* ClearFlowServiceImpl::I
     }
     return absl::InvalidArgumentError(
         "recipe is required: streamlines, stream_surface, pathlines or path_surface");
+  };
+  // ... on the worker pool, on the session's strand: a live recomputation waits for the unary
+  // calls of its session that came before it (and they for it), and counts against --workers and
+  // --max-queued like any compute call (a full queue ends the stream with RESOURCE_EXHAUSTED).
+  LiveCompute compute = [this, compute_here = std::move(compute_here)](
+                            const v1::LiveObject& object, const std::string& session,
+                            const OperationControl* control) -> absl::StatusOr<std::string> {
+    absl::StatusOr<std::string> result = absl::UnknownError("live computation did not run");
+    // (An exception in the job is rethrown here; the stream's worker turns it into a status.)
+    RETURN_IF_ERROR(pool_.Run(session, [&] { result = compute_here(object, session, control); }));
+    return result;
   };
   return new InteractStream(sessions_, renderer_, renderer_error_, std::move(compute));
 }

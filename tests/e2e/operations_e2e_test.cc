@@ -239,6 +239,55 @@ TEST_F(OperationsE2eTest, FullQueueAnswersResourceExhausted) {
   EXPECT_TRUE(queued.get().ok()) << "the queued call runs once the worker is free";
 }
 
+// A live object of the Interact stream is recomputed on the worker pool, on its session's
+// strand: while a unary call of the same session holds the only worker, the stream's first frame
+// (which needs the live streamlines) cannot come; it comes once that call is cancelled.
+TEST_F(OperationsE2eTest, LiveRecomputationWaitsForTheSessionsEarlierCall) {
+  client::ClearFlowClient a(server_->address(), 120s), b(server_->address(), 120s);
+  const std::string session = NewSession(a);
+  a.SetRequestId("strand-a");
+  auto long_job = std::async(std::launch::async, [&] {
+    return a.ComputeStreamlines(LongStreamlines(session)).status();
+  });
+  ASSERT_TRUE(WaitRunning("strand-a"));
+  v1::InteractRequest request;
+  request.set_request_id(7);
+  request.set_session(session);
+  request.set_width(64);
+  request.set_height(48);
+  v1::LiveObject* live = request.add_live();
+  live->set_id("rake");
+  live->mutable_streamlines()->set_dataset("builtin/abc");
+  live->mutable_streamlines()->mutable_params()->set_step(0.05);
+  live->mutable_streamlines()->mutable_params()->set_max_steps(50);
+  live->mutable_rake()->mutable_start()->set_x(1);
+  live->mutable_rake()->mutable_end()->set_x(4);
+  live->mutable_rake()->set_count(4);
+  request.add_items()->set_object("live/rake");
+  auto stream = b.Interact();
+  ASSERT_TRUE(stream->Write(request));
+  v1::Frame frame;
+  auto first = std::async(std::launch::async, [&] { return stream->Read(&frame); });
+  EXPECT_EQ(first.wait_for(1500ms), std::future_status::timeout)
+      << "the live recomputation ran beside the session's running call";
+  ASSERT_TRUE(a.CancelOperation("strand-a").ok());
+  EXPECT_EQ(long_job.get().code(), absl::StatusCode::kCancelled);
+  ASSERT_EQ(first.wait_for(60s), std::future_status::ready);
+  if (!first.get()) {  // only acceptable reason: a server without an EGL renderer
+    const absl::Status s = stream->Finish();
+    ASSERT_EQ(s.code(), absl::StatusCode::kUnavailable) << s;
+    GTEST_SKIP() << s;
+  }
+  EXPECT_EQ(frame.request_id(), 7u);
+  ASSERT_EQ(frame.recomputed_size(), 1);
+  EXPECT_EQ(frame.recomputed(0), "rake");
+  stream->WritesDone();
+  while (stream->Read(&frame)) {
+  }
+  EXPECT_TRUE(stream->Finish().ok());
+  ExpectServing();
+}
+
 TEST_F(OperationsE2eTest, ClientDisconnectDuringExportFieldEndsTheStream) {
   auto stub = Stub();
   grpc::ClientContext context;
