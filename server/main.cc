@@ -50,6 +50,8 @@ int main(int argc, char** argv) {
   std::string port_file;
   size_t cache_mb = 2048;
   size_t session_mb = 2048;
+  size_t sessions_mb = 8192;
+  size_t max_sessions = 1024;
   unsigned session_ttl_s = 1800;
   bool no_render = false;
   int workers = 0;
@@ -66,6 +68,13 @@ int main(int argc, char** argv) {
                  "each dataset's loaded time steps")
       ->capture_default_str();
   app.add_option("--session-mb", session_mb, "memory budget of one session's objects, MiB")
+      ->capture_default_str();
+  app.add_option("--sessions-mb", sessions_mb,
+                 "memory budget of all sessions' objects together, MiB")
+      ->check(CLI::Range(size_t{1}, size_t{1} << 24))
+      ->capture_default_str();
+  app.add_option("--max-sessions", max_sessions, "sessions that may exist at once")
+      ->check(CLI::Range(size_t{1}, size_t{1} << 20))
       ->capture_default_str();
   app.add_option("--session-ttl", session_ttl_s, "default idle seconds before a session expires")
       ->capture_default_str();
@@ -95,6 +104,8 @@ int main(int argc, char** argv) {
   clearflow::server::DatasetRegistry registry(options);
   clearflow::server::SessionStore::Options session_options;
   session_options.per_session_bytes = session_mb << 20;
+  session_options.total_bytes = sessions_mb << 20;
+  session_options.max_sessions = max_sessions;
   session_options.default_ttl = std::chrono::seconds(session_ttl_s);
   clearflow::server::SessionStore sessions(session_options);
 

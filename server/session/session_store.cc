@@ -46,7 +46,7 @@ absl::StatusOr<SessionInfo> SessionStore::Create(std::chrono::seconds ttl) {
   if (sessions_.size() >= options_.max_sessions)
     return absl::ResourceExhaustedError(
         absl::StrCat("the server holds the maximum of ", options_.max_sessions,
-                     " sessions; delete one or wait for idle ones to expire"));
+                     " sessions (--max-sessions); delete one or wait for idle ones to expire"));
   char id[33];
   std::snprintf(id, sizeof id, "%016" PRIx64 "%016" PRIx64, rng_(), rng_());
   Session s;
@@ -98,11 +98,11 @@ absl::StatusOr<std::string> SessionStore::AddObject(absl::string_view session, s
   if (s.bytes + bytes > options_.per_session_bytes)
     return absl::ResourceExhaustedError(absl::StrCat(
         "object of ", bytes, " bytes does not fit the session budget of ",
-        options_.per_session_bytes, " bytes (", s.bytes, " in use); delete objects first"));
+        options_.per_session_bytes, " bytes (--session-mb; ", s.bytes, " in use); delete objects first"));
   if (total_bytes_ + bytes > options_.total_bytes)
-    return absl::ResourceExhaustedError(absl::StrCat("object of ", bytes,
-                                                     " bytes does not fit the server budget of ",
-                                                     options_.total_bytes, " bytes"));
+    return absl::ResourceExhaustedError(absl::StrCat(
+        "object of ", bytes, " bytes does not fit the budget of all sessions together of ",
+        options_.total_bytes, " bytes (--sessions-mb; ", total_bytes_, " in use)"));
   auto object = std::make_shared<SessionObject>();
   object->name = absl::StrCat(s.name, kObjectsInfix, s.next_object++);
   object->kind = std::move(kind);

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "client/cpp/clearflow_client.h"
 #include "server/render/image.h"
 #include "tests/e2e/cli_suite.h"
 
@@ -113,6 +114,51 @@ TEST_F(SessionE2eTest, BadRenderRequestsNameTheField) {
   EXPECT_NE(r.err.find("YlGnBu"), std::string::npos) << "lists known maps: " << r.err;
   r = Cli({"render", "--session", s, "--item", s + "/objects/999", "--out", Path("x.png")});
   EXPECT_EQ(r.exit_code, 3) << r.err;
+}
+
+
+// The server-wide limits: --max-sessions, and --sessions-mb across sessions besides --session-mb
+// per session; each refusal is RESOURCE_EXHAUSTED naming its flag, and freeing makes room again.
+class SessionLimitsE2eTest : public CliSuite {
+ protected:
+  static void SetUpTestSuite() {
+    StartServer({"--max-sessions", "2", "--session-mb", "1", "--sessions-mb", "1"});
+  }
+};
+
+TEST_F(SessionLimitsE2eTest, SessionCountAndMemoryBudgetsNameTheirFlags) {
+  client::ClearFlowClient c(server_->address(), std::chrono::seconds(60));
+  auto a = c.CreateSession(0);
+  auto b = c.CreateSession(0);
+  ASSERT_TRUE(a.ok() && b.ok());
+  auto third = c.CreateSession(0);
+  EXPECT_EQ(third.status().code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_NE(third.status().message().find("--max-sessions"), std::string::npos) << third.status();
+
+  v1::ComputeStreamlinesRequest request;
+  request.set_dataset("builtin/abc");
+  request.set_omit_geometry(true);
+  for (int i = 0; i < 20; ++i) {
+    v1::Vec3* seed = request.add_seeds();
+    seed->set_x(1 + 0.2 * i), seed->set_y(2), seed->set_z(3);
+  }
+  request.mutable_params()->set_step(0.05);
+  request.mutable_params()->set_max_steps(200);
+  // Fill session a until its own budget refuses...
+  request.set_session(a->name());
+  absl::Status full;
+  for (int i = 0; i < 1000 && full.ok(); ++i) full = c.ComputeStreamlines(request).status();
+  EXPECT_EQ(full.code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_NE(full.message().find("--session-mb"), std::string::npos) << full;
+  // ...then the same object in session b no longer fits the budget of all sessions.
+  request.set_session(b->name());
+  const absl::Status total = c.ComputeStreamlines(request).status();
+  EXPECT_EQ(total.code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_NE(total.message().find("--sessions-mb"), std::string::npos) << total;
+  // Deleting session a frees both its memory and its place.
+  ASSERT_TRUE(c.DeleteSession(a->name()).ok());
+  EXPECT_TRUE(c.ComputeStreamlines(request).ok());
+  EXPECT_TRUE(c.CreateSession(0).ok());
 }
 
 }  // namespace
