@@ -14,6 +14,7 @@
 #include "client/cpp/clearflow_client.h"
 #include "server/render/image.h"
 #include "tests/e2e/server_process.h"
+#include "tests/e2e/session_fixture.h"
 
 extern char** environ;
 
@@ -23,24 +24,14 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-class InteractiveE2eTest : public ::testing::Test {
+class InteractiveE2eTest : public SessionFixture<InteractiveE2eTest> {
+ public:
+  static constexpr const char* kName = "interact-e2e";
+
  protected:
-  static void SetUpTestSuite() {
-    server_ = new ServerProcess();
-    dir_ = fs::temp_directory_path() / ("clearflow-interact-e2e-" + std::to_string(getpid()));
-    fs::create_directories(dir_);
-  }
-  static void TearDownTestSuite() {
-    delete server_;
-    fs::remove_all(dir_);
-  }
   void SetUp() override {
-    ASSERT_TRUE(server_->ok()) << server_->error();
-    client_ =
-        std::make_unique<client::ClearFlowClient>(server_->address(), std::chrono::seconds(120));
-    auto session = client_->CreateSession(0);
-    ASSERT_TRUE(session.ok()) << session.status();
-    session_ = session->name();
+    SessionFixture::SetUp();
+    if (HasFatalFailure()) return;
     v1::ComputeStreamlinesRequest request;
     request.set_dataset("builtin/saddle");
     for (const auto& [x, y, z] : {std::array{0.1, 0.2, 0.3}, std::array{-0.5, 0.5, 0.0}}) {
@@ -80,13 +71,8 @@ class InteractiveE2eTest : public ::testing::Test {
     return r;
   }
 
-  static ServerProcess* server_;
-  static fs::path dir_;
-  std::unique_ptr<client::ClearFlowClient> client_;
-  std::string session_, object_;
+  std::string object_;
 };
-ServerProcess* InteractiveE2eTest::server_ = nullptr;
-fs::path InteractiveE2eTest::dir_;
 
 TEST_F(InteractiveE2eTest, LockstepRequestsEachGetTheirOwnFrame) {
   auto stream = client_->Interact();

@@ -13,6 +13,7 @@
 
 #include "client/cpp/clearflow_client.h"
 #include "tests/e2e/server_process.h"
+#include "tests/e2e/session_fixture.h"
 
 namespace clearflow::testing {
 namespace {
@@ -20,24 +21,14 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-class LiveInteractE2eTest : public ::testing::Test {
+class LiveInteractE2eTest : public SessionFixture<LiveInteractE2eTest> {
+ public:
+  static constexpr const char* kName = "live-e2e";
+
  protected:
-  static void SetUpTestSuite() {
-    server_ = new ServerProcess();
-    dir_ = fs::temp_directory_path() / ("clearflow-live-e2e-" + std::to_string(getpid()));
-    fs::create_directories(dir_);
-  }
-  static void TearDownTestSuite() {
-    delete server_;
-    fs::remove_all(dir_);
-  }
   void SetUp() override {
-    ASSERT_TRUE(server_->ok()) << server_->error();
-    client_ =
-        std::make_unique<client::ClearFlowClient>(server_->address(), std::chrono::seconds(120));
-    auto session = client_->CreateSession(0);
-    ASSERT_TRUE(session.ok()) << session.status();
-    session_ = session->name();
+    SessionFixture::SetUp();
+    if (HasFatalFailure()) return;
     // Skip where the server has no EGL renderer (nothing can draw then).
     auto stream = client_->Interact();
     v1::InteractRequest probe = Request(1, Rake(1, 1, 1, 3), true);
@@ -98,13 +89,7 @@ class LiveInteractE2eTest : public ::testing::Test {
     return list.ok() ? size_t(list->objects_size()) : 0;
   }
 
-  static ServerProcess* server_;
-  static fs::path dir_;
-  std::unique_ptr<client::ClearFlowClient> client_;
-  std::string session_;
 };
-ServerProcess* LiveInteractE2eTest::server_ = nullptr;
-fs::path LiveInteractE2eTest::dir_;
 
 // Writes one request and reads its frame (lock step: nothing is coalesced).
 v1::Frame Step(client::InteractStream& stream, const v1::InteractRequest& request) {
