@@ -108,6 +108,16 @@ class ClearFlowServiceImpl final
   grpc::Status Serve(grpc::ServerContext* context, const CallLabels& labels,
                      const google::protobuf::Message* response,
                      const std::function<absl::Status(Call&)>& handler);
+  // The whole body of an RPC whose handler takes (request, response, control): Serve, labelled
+  // with the request's session and dataset.
+  template <typename Request, typename Response>
+  grpc::Status ServeWithControl(const char* method, grpc::ServerContext* context,
+                                const Request& request, Response& response,
+                                absl::Status (ClearFlowServiceImpl::*handler)(
+                                    const Request&, Response&, const OperationControl*)) {
+    return Serve(context, {method, request.session(), request.dataset()}, &response,
+                 [&](Call& call) { return (this->*handler)(request, response, call.control()); });
+  }
   absl::Status HandleGetDataset(const v1::GetDatasetRequest& request, v1::Dataset& response,
                                 Call* call = nullptr);
   absl::Status HandleStats(const v1::ComputeAttributeStatsRequest& request,

@@ -330,52 +330,39 @@ absl::Status ClearFlowServiceImpl::HandleTimeSurfaces(const v1::ComputeTimeSurfa
 // --- the RPCs (through Serve: request id, worker pool, cancellation, log line) -----------
 
 grpc::Status ClearFlowServiceImpl::ComputePathlines(grpc::ServerContext* context,
-                                                    const v1::ComputePathlinesRequest* request,
-                                                    v1::ComputeStreamlinesResponse* response) {
-  return Serve(context, {"ComputePathlines", request->session(), request->dataset()},
-               response,
-               [&](Call& call) { return HandlePathlines(*request, *response, call.control()); });
+    const v1::ComputePathlinesRequest* request, v1::ComputeStreamlinesResponse* response) {
+  return ServeWithControl("ComputePathlines", context, *request, *response,
+                          &ClearFlowServiceImpl::HandlePathlines);
 }
 
 grpc::Status ClearFlowServiceImpl::ComputePathSurface(grpc::ServerContext* context,
-                                                      const v1::ComputePathSurfaceRequest* request,
-                                                      v1::ComputeStreamSurfaceResponse* response) {
-  return Serve(context, {"ComputePathSurface", request->session(), request->dataset()},
-               response,
-               [&](Call& call) { return HandlePathSurface(*request, *response, call.control()); });
+    const v1::ComputePathSurfaceRequest* request, v1::ComputeStreamSurfaceResponse* response) {
+  return ServeWithControl("ComputePathSurface", context, *request, *response,
+                          &ClearFlowServiceImpl::HandlePathSurface);
 }
 
 grpc::Status ClearFlowServiceImpl::ComputeStreaklines(grpc::ServerContext* context,
-                                                      const v1::ComputeStreaklinesRequest* request,
-                                                      v1::ComputeFamilyResponse* response) {
-  return Serve(context, {"ComputeStreaklines", request->session(), request->dataset()},
-               response,
-               [&](Call& call) { return HandleStreaklines(*request, *response, call.control()); });
+    const v1::ComputeStreaklinesRequest* request, v1::ComputeFamilyResponse* response) {
+  return ServeWithControl("ComputeStreaklines", context, *request, *response,
+                          &ClearFlowServiceImpl::HandleStreaklines);
 }
 
 grpc::Status ClearFlowServiceImpl::ComputeTimelines(grpc::ServerContext* context,
-                                                    const v1::ComputeTimelinesRequest* request,
-                                                    v1::ComputeFamilyResponse* response) {
-  return Serve(context, {"ComputeTimelines", request->session(), request->dataset()},
-               response,
-               [&](Call& call) { return HandleTimelines(*request, *response, call.control()); });
+    const v1::ComputeTimelinesRequest* request, v1::ComputeFamilyResponse* response) {
+  return ServeWithControl("ComputeTimelines", context, *request, *response,
+                          &ClearFlowServiceImpl::HandleTimelines);
 }
 
-grpc::Status ClearFlowServiceImpl::ComputeStreakSurfaces(
-    grpc::ServerContext* context, const v1::ComputeStreakSurfacesRequest* request,
-    v1::ComputeFamilyResponse* response) {
-  return Serve(context, {"ComputeStreakSurfaces", request->session(), request->dataset()},
-               response, [&](Call& call) {
-                 return HandleStreakSurfaces(*request, *response, call.control());
-               });
+grpc::Status ClearFlowServiceImpl::ComputeStreakSurfaces(grpc::ServerContext* context,
+    const v1::ComputeStreakSurfacesRequest* request, v1::ComputeFamilyResponse* response) {
+  return ServeWithControl("ComputeStreakSurfaces", context, *request, *response,
+                          &ClearFlowServiceImpl::HandleStreakSurfaces);
 }
 
-grpc::Status ClearFlowServiceImpl::ComputeTimeSurfaces(
-    grpc::ServerContext* context, const v1::ComputeTimeSurfacesRequest* request,
-    v1::ComputeFamilyResponse* response) {
-  return Serve(context, {"ComputeTimeSurfaces", request->session(), request->dataset()},
-               response,
-               [&](Call& call) { return HandleTimeSurfaces(*request, *response, call.control()); });
+grpc::Status ClearFlowServiceImpl::ComputeTimeSurfaces(grpc::ServerContext* context,
+    const v1::ComputeTimeSurfacesRequest* request, v1::ComputeFamilyResponse* response) {
+  return ServeWithControl("ComputeTimeSurfaces", context, *request, *response,
+                          &ClearFlowServiceImpl::HandleTimeSurfaces);
 }
 
 }  // namespace clearflow::server
