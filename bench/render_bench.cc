@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "server/render/primitives.h"
+#include "server/render/heap_policy.h"
 #include "server/render/renderer.h"
 
 namespace {
@@ -240,6 +241,7 @@ int RunFrames(Renderer& r, const char* label, const Scene& scene, int frames, fl
 }  // namespace
 
 int main(int argc, char** argv) {
+  clearflow::render::KeepFreedHeapMapped();  // as the server does (heap_policy.h)
   int frames = 20;
   std::string which = "all";
   for (int i = 1; i < argc; ++i) {

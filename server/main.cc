@@ -23,6 +23,7 @@
 
 #include "server/dataset/dataset_registry.h"
 #include "server/log/log.h"
+#include "server/render/heap_policy.h"
 #include "server/render/render_thread.h"
 #include "server/service/clearflow_service.h"
 #include "server/service/worker_pool.h"
@@ -114,6 +115,7 @@ int main(int argc, char** argv) {
   std::unique_ptr<clearflow::render::RenderThread> renderer;
   std::string renderer_error = "started with --no-render";
   if (!no_render) {
+    clearflow::render::KeepFreedHeapMapped();  // before the first frame (heap_policy.h)
     auto started = clearflow::render::RenderThread::Start();
     if (started.ok()) {
       renderer = std::move(*started);

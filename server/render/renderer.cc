@@ -8,10 +8,6 @@
 #include <cstdlib>
 #include <map>
 
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
-
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "common/status/status_macros.h"
@@ -324,32 +320,7 @@ struct Renderer::Impl {
 Renderer::Renderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Renderer::~Renderer() = default;
 
-// llvmpipe bins every triangle of a frame into 64 KB scene blocks that it mallocs during setup and
-// frees after rasterization: for a 1M-triangle frame that is ~100+ MB, which glibc returns to the
-// kernel at the end of every frame (heap-top trim) and faults in again, page by page, in the next one
-// (measured: 13-18% of the frame in the page-fault handler; 4b went 4.4 -> 6.4 fps under load).
-// Keeping up to 1 GiB of freed heap mapped removes that: the next frame reuses the pages. Setting
-// the trim threshold freezes glibc's adaptive mmap threshold at 128 KB, so every frame's 3 MB
-// read-back buffer (and llvmpipe's larger temporaries) would be a fresh mmap, faulted in page by page
-// (11 ms of fixed cost per 1024x768 frame); 32 MiB is the value glibc's adaptation tops out at
-// (DEFAULT_MMAP_THRESHOLD_MAX), which brings the fixed cost to ~1-2 ms.
-// Process-wide and set once; an operator's MALLOC_*_ / GLIBC_TUNABLES settings win.
-void KeepFreedHeapMapped() {
-#if defined(__GLIBC__)
-  static const bool done = [] {
-    if (std::getenv("MALLOC_TRIM_THRESHOLD_") == nullptr && std::getenv("MALLOC_MMAP_THRESHOLD_") == nullptr &&
-        std::getenv("GLIBC_TUNABLES") == nullptr) {
-      mallopt(M_TRIM_THRESHOLD, 1 << 30);
-      mallopt(M_MMAP_THRESHOLD, 32 << 20);
-    }
-    return true;
-  }();
-  (void)done;
-#endif
-}
-
 absl::StatusOr<std::unique_ptr<Renderer>> Renderer::Create() {
-  KeepFreedHeapMapped();
   auto impl = std::make_unique<Impl>();
   ASSIGN_OR_RETURN(impl->context, EglContext::Create());
   RETURN_IF_ERROR(impl->Init());
