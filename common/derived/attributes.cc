@@ -6,7 +6,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "common/derived/eigen_batch.h"
-#include "common/derived/large_buffer.h"
+#include "common/memory/large_vector.h"
 #include "common/derived/pointwise.h"
 
 namespace clearflow::derived {
@@ -86,7 +86,7 @@ field::PointArray ComputeAttribute(Attribute attribute, const field::PointArray&
       (!valid.empty() && int64_t(valid.size()) != n))
     return result;
   const int nc = result.components();
-  result.values = internal::LargeFloatBuffer(size_t(n) * nc);
+  result.values = memory::LargeVector<float>(size_t(n) * nc);
   const float* u = velocity.values.data();
   const float* g = gradient.data();
   const uint8_t* m = valid.empty() ? nullptr : valid.data();

@@ -1,6 +1,6 @@
 #include "common/derived/gradient.h"
 
-#include "common/derived/large_buffer.h"
+#include "common/memory/large_vector.h"
 
 namespace clearflow::derived {
 namespace {
@@ -88,7 +88,7 @@ std::vector<float> ComputeVelocityGradient(const field::UniformGrid& grid,
   if (velocity.kind != field::ArrayKind::kVector || velocity.NumTuples() != num_points ||
       (!valid.empty() && int64_t(valid.size()) != num_points))
     return {};  // callers validate; never read out of bounds
-  std::vector<float> out = internal::LargeFloatBuffer(size_t(num_points) * 9);
+  std::vector<float> out = memory::LargeVector<float>(size_t(num_points) * 9);
   Layout g{{nx, ny, nz},
            {1, nx, nx * ny},
            {1.0 / grid.spacing.x(), 1.0 / grid.spacing.y(), 1.0 / grid.spacing.z()},

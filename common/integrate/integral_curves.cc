@@ -9,7 +9,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "common/field/trilinear_sampler.h"
-#include "common/integrate/large_vector.h"
+#include "common/integrate/curve_arena.h"
 #include "common/integrate/operation_progress.h"
 
 namespace clearflow::integrate {

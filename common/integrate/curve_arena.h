@@ -1,10 +1,5 @@
-// Output vectors that do not pay a page fault per 4 KiB page: the generic form of
-// common/derived/large_buffer.h's LargeFloatBuffer (same reasoning, any trivially copyable T).
-//
-// A first touch of fresh anonymous memory costs ~15 us per 4 KiB page on the project machine,
-// and glibc hands out large blocks as fresh mmaps. Asking for transparent huge pages before
-// the first touch (THP "madvise" mode on Debian 12) cuts the faults 512-fold; touching one
-// byte per page from all threads spreads the kernel's page clearing over the cores.
+// Huge-page arenas for the integral curves' output records: chunks kept mapped between requests
+// and bump-allocated per thread (the page-fault reasoning of common/memory/large_vector.h).
 #pragma once
 
 #include <sys/mman.h>
@@ -15,33 +10,13 @@
 #include <new>
 #include <vector>
 
+#include "common/memory/large_vector.h"
+
 namespace clearflow::integrate::internal {
 
-inline constexpr uintptr_t kHugePage = uintptr_t{2} << 20;
-
-// Hints huge pages for the 2 MiB-aligned interior of [data, data + bytes) and faults it in
-// from `threads` threads (one byte per 4 KiB page, before anything else is stored there).
-inline void PrefaultHuge(void* data, size_t bytes, int threads) {
-  const uintptr_t begin = (reinterpret_cast<uintptr_t>(data) + kHugePage - 1) & ~(kHugePage - 1);
-  const uintptr_t end = (reinterpret_cast<uintptr_t>(data) + bytes) & ~(kHugePage - 1);
-  if (end <= begin) return;
-  madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // only a hint
-  char* bytes_ptr = static_cast<char*>(data);
-  const int64_t pages = int64_t(bytes / 4096);
-#pragma omp parallel for schedule(static) num_threads(threads) if (pages >= 1024)
-  for (int64_t p = 0; p < pages; ++p) bytes_ptr[p * 4096] = 0;
-}
-
-// A vector of n value-initialised T (zeros for arithmetic types), huge-page backed where the
-// kernel allows it.
-template <class T>
-std::vector<T> LargeVector(size_t n, int threads) {
-  std::vector<T> v;
-  v.reserve(n);  // allocates without touching the pages
-  PrefaultHuge(v.data(), n * sizeof(T), threads);
-  v.resize(n);
-  return v;
-}
+using memory::kHugePage;
+using memory::LargeVector;
+using memory::PrefaultHuge;
 
 // Arena chunks (4 MiB, huge-page aligned) kept mapped and faulted in between computations,
 // up to kMaxHeldBytes: a server tracing curve after curve then pays the kernel's page

@@ -1,0 +1,48 @@
+// Large output vectors that do not pay a page fault per 4 KiB page.
+//
+// On the project machine a first touch of fresh anonymous memory costs about 15 us per 4 KiB
+// page (a 75 MB gradient array: ~280 ms of faults, 20x the computation), and glibc serves such
+// sizes with a fresh mmap on every call. Asking for transparent huge pages before the first
+// touch (THP is in "madvise" mode on Debian 12) cuts the faults 512-fold, and touching one byte
+// per page from all threads spreads the kernel's page clearing over the cores before
+// std::vector's (serial) value-initialisation runs over memory that is already mapped.
+// Used by the derived fields and the integral curves.
+#pragma once
+
+#include <omp.h>
+#include <sys/mman.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace clearflow::memory {
+
+inline constexpr uintptr_t kHugePage = uintptr_t{2} << 20;
+
+// Hints huge pages for the 2 MiB-aligned interior of [data, data + bytes) and faults it in
+// from `threads` threads (0: OpenMP's default; one byte per 4 KiB page, before anything else is stored there).
+inline void PrefaultHuge(void* data, size_t bytes, int threads = 0) {
+  if (threads <= 0) threads = omp_get_max_threads();
+  const uintptr_t begin = (reinterpret_cast<uintptr_t>(data) + kHugePage - 1) & ~(kHugePage - 1);
+  const uintptr_t end = (reinterpret_cast<uintptr_t>(data) + bytes) & ~(kHugePage - 1);
+  if (end <= begin) return;
+  madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // only a hint
+  char* bytes_ptr = static_cast<char*>(data);
+  const int64_t pages = int64_t(bytes / 4096);
+#pragma omp parallel for schedule(static) num_threads(threads) if (pages >= 1024)
+  for (int64_t p = 0; p < pages; ++p) bytes_ptr[p * 4096] = 0;
+}
+
+// A vector of n value-initialised T (zeros for arithmetic types), huge-page backed where the
+// kernel allows it.
+template <class T>
+std::vector<T> LargeVector(size_t n, int threads = 0) {
+  std::vector<T> v;
+  v.reserve(n);  // allocates without touching the pages
+  PrefaultHuge(v.data(), n * sizeof(T), threads);
+  v.resize(n);
+  return v;
+}
+
+}  // namespace clearflow::memory
