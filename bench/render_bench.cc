@@ -2,7 +2,7 @@
 // scenes (anchors/vtk/RESULTS.md rows 4a-4c), time to first frame and PNG encode time.
 //   clearflow_render_bench [--frames N] [--case all|glyphs|mesh|oit|png|ttff|one|expanded] [--png-dir D]
 //                          [--mesh-raw F] [--points-raw F]   (the anchor's own geometry, see below)
-//                          [--lighting auto|pixel|vertex] [--size WxH] [--gradient]
+//                          [--lighting auto|pixel|vertex] [--size WxH] [--gradient] [--no-subpixel-cull]
 // `--case ttff` is meant to run in a fresh process: it times context creation + shader
 // compilation + scene upload + the first frame, from the start of main().
 #include <time.h>
@@ -184,6 +184,7 @@ const char* g_png_dir = nullptr;  // --png-dir: save the last frame of each case
 
 int g_width = 1024, g_height = 768;
 clearflow::render::Lighting g_lighting = clearflow::render::Lighting::kAuto;  // --lighting auto|pixel|vertex
+bool g_subpixel_cull = true;  // --no-subpixel-cull: draw every triangle (subpixel_cull.h), to measure it
 bool g_gradient = false;  // --gradient: the default gradient background (what the server draws)
 int g_msaa = 0;  // the VTK anchors ran without MSAA; --case msaa measures 4x  // --size WxH (diagnostics: fill- vs vertex-bound)
 
@@ -193,6 +194,7 @@ RenderSettings Settings() {
   s.height = g_height;
   s.msaa_samples = g_msaa;
   s.lighting = g_lighting;
+  s.subpixel_culling = g_subpixel_cull;
   if (!g_gradient) s.background_top = s.background_bottom = {0.1f, 0.1f, 0.15f, 1};
   return s;
 }
@@ -214,6 +216,7 @@ int RunFrames(Renderer& r, const char* label, const Scene& scene, int frames, fl
     return 1;
   }
   std::vector<double> times;
+  double culled = 0;
   const double cpu0 = CpuSeconds();
   for (int f = 0; f < frames; ++f) {
     cam.Orbit(1.0f, 0.0f);  // +1 degree azimuth per frame, as the VTK anchor
@@ -221,6 +224,7 @@ int RunFrames(Renderer& r, const char* label, const Scene& scene, int frames, fl
     auto frame = r.Render(**prepared, cam, Settings());  // includes glFinish-equivalent RGBA read-back
     times.push_back(Seconds(a, Clock::now()));
     if (!frame.ok()) return 1;
+    culled += static_cast<double>(frame->culled_triangles);
     if (f + 1 == frames && g_png_dir != nullptr) {
       auto png = clearflow::render::EncodePng(frame->image);
       std::FILE* out = std::fopen((std::string(g_png_dir) + "/" + png_name + ".png").c_str(), "wb");
@@ -232,9 +236,9 @@ int RunFrames(Renderer& r, const char* label, const Scene& scene, int frames, fl
   std::sort(times.begin(), times.end());
   const double median = times[times.size() / 2];
   std::printf("%-36s tri %8zu  upload %.3f s  first frame %.3f s  median frame %.4f s -> %5.2f fps  "
-              "(min %.4f s, CPU %.3f s/frame)\n",
+              "(min %.4f s, CPU %.3f s/frame, %.0f%% of the triangles culled as sub-pixel)\n",
               label, (*prepared)->triangle_count(), Seconds(t0, t1), first_s, median, 1.0 / median, times.front(),
-              cpu_per_frame);
+              cpu_per_frame, 100.0 * culled / frames / static_cast<double>((*prepared)->triangle_count()));
   return 0;
 }
 
@@ -252,6 +256,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--size") && i + 1 < argc) std::sscanf(argv[++i], "%dx%d", &g_width, &g_height);
     else if (!std::strcmp(argv[i], "--points-raw") && i + 1 < argc) g_points_raw = argv[++i];
     else if (!std::strcmp(argv[i], "--gradient")) g_gradient = true;
+    else if (!std::strcmp(argv[i], "--no-subpixel-cull")) g_subpixel_cull = false;
     else if (!std::strcmp(argv[i], "--lighting") && i + 1 < argc) {
       const std::string mode = argv[++i];
       g_lighting = mode == "pixel"    ? clearflow::render::Lighting::kPerPixel

@@ -9,6 +9,7 @@
 #include "common/status/status_macros.h"
 #include "server/render/glyph_geometry.h"
 #include "server/render/mesh_order.h"
+#include "server/render/subpixel_cull.h"
 
 namespace clearflow::render {
 namespace {
@@ -72,6 +73,14 @@ MeshDraw UploadMesh(const std::vector<Vec3f>& pos, const std::vector<Vec3f>& nrm
     glVertexArrayAttribBinding(m.vao, a, 0);
   }
   m.index_count = static_cast<GLsizei>(tris->size() * 3);
+  if (tris->size() >= kSubpixelCullMinTriangles) {
+    m.cull_positions.resize(pos.size());
+    for (size_t i = 0; i < pos.size(); ++i) m.cull_positions[i] = Vec3f(data[i * 7], data[i * 7 + 1], data[i * 7 + 2]);
+    m.cull_triangles = *tris;
+    glCreateBuffers(1, &m.cull_ibo);
+    glNamedBufferStorage(m.cull_ibo, static_cast<GLsizeiptr>(tris->size() * sizeof((*tris)[0])), nullptr,
+                         GL_DYNAMIC_STORAGE_BIT);
+  }
   return m;
 }
 
@@ -365,6 +374,7 @@ PreparedSceneImpl::~PreparedSceneImpl() {
     glDeleteVertexArrays(1, &m.vao);
     glDeleteBuffers(1, &m.vbo);
     glDeleteBuffers(1, &m.ibo);
+    glDeleteBuffers(1, &m.cull_ibo);
   }
   for (LineDraw& l : lines) {
     glDeleteVertexArrays(1, &l.vao);

@@ -41,6 +41,11 @@ struct MeshDraw {
   GLsizei index_count = 0;
   Paint paint;
   Extent extent;
+  // Large meshes (subpixel_cull.h): the uploaded positions and triangles, and an index buffer that
+  // each frame refills with the triangles that can cover a pixel centre.
+  std::vector<Vec3f> cull_positions;
+  std::vector<std::array<unsigned, 3>> cull_triangles;
+  GLuint cull_ibo = 0;
 };
 
 struct LineDraw {

@@ -17,6 +17,7 @@
 #include "server/render/prepared_scene.h"
 #include "server/render/shaders.h"
 #include "server/render/shading_rate.h"
+#include "server/render/subpixel_cull.h"
 
 namespace clearflow::render {
 
@@ -242,6 +243,22 @@ struct Renderer::Impl {
     if (p.use_map) glBindBufferBase(GL_UNIFORM_BUFFER, 1, MapBuffer(p.map));
   }
 
+  // Draws only the triangles of `m` that can cover a pixel centre (subpixel_cull.h), from its
+  // per-frame index buffer; the VAO is bound.
+  std::vector<bool> subpixel_cull;  // per mesh, this frame: draw only the covering triangles
+  std::vector<unsigned> covering;
+  size_t culled_triangles = 0;  // this frame's
+  void DrawCoveringTriangles(const MeshDraw& m, const Eigen::Matrix4f& view_proj) {
+    const size_t kept = KeepCoveringTriangles(view_proj, targets.width, targets.height, m.cull_positions,
+                                              m.cull_triangles, covering);
+    culled_triangles += m.cull_triangles.size() - kept;
+    if (kept == 0) return;
+    glNamedBufferSubData(m.cull_ibo, 0, static_cast<GLsizeiptr>(covering.size() * sizeof(unsigned)), covering.data());
+    glVertexArrayElementBuffer(m.vao, m.cull_ibo);
+    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(covering.size()), GL_UNSIGNED_INT, nullptr);
+    glVertexArrayElementBuffer(m.vao, m.ibo);
+  }
+
   // Draws the opaque (transparent_pass = false) or transparent items. `vertex_lit` holds the
   // shading-rate choice per mesh.
   void DrawItems(const PreparedSceneImpl& scene, bool transparent_pass, const Eigen::Matrix4f& view,
@@ -260,6 +277,10 @@ struct Renderer::Impl {
         }
         SetPaint(mesh_prog[lit][oit], m.paint);
         glBindVertexArray(m.vao);
+        if (subpixel_cull[i]) {
+          DrawCoveringTriangles(m, proj * view);
+          continue;
+        }
         glDrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr);
       }
     }
@@ -414,11 +435,16 @@ absl::StatusOr<Frame> Renderer::Render(const PreparedScene& base, const Camera& 
   // Shading rate per object (shading_rate.h): per-vertex lighting where triangles are tiny on screen.
   std::vector<bool> vertex_lit;
   vertex_lit.reserve(scene.meshes.size() + scene.glyphs.size());
+  im.subpixel_cull.clear();
   for (const MeshDraw& m : scene.meshes) {
     const Extent& e = m.extent;
     const Lighting mode = e.vertex_lighting_ok || s.lighting == Lighting::kPerVertex ? s.lighting : Lighting::kPerPixel;
-    vertex_lit.push_back(UseVertexLighting(mode, e.mean_triangle_area, PixelsPerUnit(e.lo, e.hi, view, proj, h)));
+    const double ppu = PixelsPerUnit(e.lo, e.hi, view, proj, h);
+    vertex_lit.push_back(UseVertexLighting(mode, e.mean_triangle_area, ppu));
+    im.subpixel_cull.push_back(s.subpixel_culling && samples <= 1 && m.cull_ibo != 0 &&
+                               e.mean_triangle_area * ppu * ppu <= kSubpixelCullMaxPixels);
   }
+  im.culled_triangles = 0;
   im.DrawItems(scene, false, view, proj, cam, range, s, vertex_lit);
   if (samples > 1) {
     glBlitNamedFramebuffer(t.ms_fbo, t.fbo, 0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);
@@ -468,6 +494,7 @@ absl::StatusOr<Frame> Renderer::Render(const PreparedScene& base, const Camera& 
   glDisable(GL_BLEND);
 
   Frame frame;
+  frame.culled_triangles = im.culled_triangles;
   frame.view = view;
   frame.projection = proj;
   frame.image.width = w;

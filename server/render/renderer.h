@@ -45,6 +45,9 @@ struct RenderSettings {
   // whose triangles are below ~8 px on screen (shading_rate.h), where the images agree.
   Lighting lighting = Lighting::kAuto;
   bool read_depth = false;
+  // Skip the triangles of large meshes that cover no pixel centre (subpixel_cull.h): the same
+  // image, cheaper on a software rasterizer. Off only to measure it; not with MSAA.
+  bool subpixel_culling = true;
   // Near / far planes come from the scene bounds; objects behind the eye are clipped.
 };
 
@@ -53,6 +56,7 @@ struct Frame {
   std::vector<float> depth;  // if read_depth: window depth in [0, 1] (1 = background), top row first
   Eigen::Matrix4f view = Eigen::Matrix4f::Identity();
   Eigen::Matrix4f projection = Eigen::Matrix4f::Identity();
+  size_t culled_triangles = 0;  // mesh triangles not drawn because they cover no pixel centre
 };
 
 // A scene uploaded to GPU buffers, re-rendered cheaply under new cameras / settings.

@@ -1,0 +1,109 @@
+// Sub-pixel culling (subpixel_cull.h): every triangle that covers a pixel centre is kept (checked
+// against a brute-force point-in-triangle test), tiny triangles between centres are dropped, and a
+// large fine mesh renders to the same bytes, colour and depth, with and without it.
+#include <cmath>
+#include <random>
+
+#include "golden_env.h"
+#include "server/render/primitives.h"
+#include "server/render/subpixel_cull.h"
+#include "test_scenes.h"
+
+namespace clearflow::golden {
+namespace {
+
+using render::Vec3f;
+
+// Does the closed triangle (a, b, c), of non-zero area, contain the point p (window coordinates)?
+bool Contains(const Eigen::Vector2f& a, const Eigen::Vector2f& b, const Eigen::Vector2f& c, const Eigen::Vector2f& p) {
+  auto edge = [](const Eigen::Vector2f& u, const Eigen::Vector2f& v, const Eigen::Vector2f& q) {
+    return (v.x() - u.x()) * (q.y() - u.y()) - (v.y() - u.y()) * (q.x() - u.x());
+  };
+  if (edge(a, b, c) == 0) return false;  // no area: rasterizes to nothing
+  const float e0 = edge(a, b, p), e1 = edge(b, c, p), e2 = edge(c, a, p);
+  return (e0 >= 0 && e1 >= 0 && e2 >= 0) || (e0 <= 0 && e1 <= 0 && e2 <= 0);
+}
+
+TEST(SubpixelCull, KeepsEveryTriangleThatCoversAPixelCentre) {
+  const int w = 64, h = 48;
+  // World x, y in [0, w] x [0, h] map to the whole viewport (orthographic, z = 0).
+  Eigen::Matrix4f view_proj = Eigen::Matrix4f::Identity();
+  view_proj(0, 0) = 2.0f / w;
+  view_proj(0, 3) = -1.0f;
+  view_proj(1, 1) = 2.0f / h;
+  view_proj(1, 3) = -1.0f;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> where(-4.0f, 68.0f), size(0.0f, 1.5f);
+  std::vector<Vec3f> pos;
+  std::vector<std::array<unsigned, 3>> tris;
+  for (unsigned t = 0; t < 200'000; ++t) {  // mostly sub-pixel, some off the viewport
+    const Vec3f o(where(rng), 0.75f * where(rng), 0);
+    const float s = size(rng);
+    pos.push_back(o);
+    pos.push_back(o + Vec3f(s * size(rng), s * (size(rng) - 0.7f), 0));
+    pos.push_back(o + Vec3f(s * (size(rng) - 0.7f), s * size(rng), 0));
+    tris.push_back({3 * t, 3 * t + 1, 3 * t + 2});
+  }
+  // One triangle with a vertex behind the eye (clip w < 0) is always kept.
+  Eigen::Matrix4f perspective = view_proj;
+  perspective(3, 2) = -1.0f;
+  perspective(3, 3) = 0.5f;  // w = 0.5 - z
+  std::vector<unsigned> kept;
+  const size_t n = render::KeepCoveringTriangles(view_proj, w, h, pos, tris, kept);
+  ASSERT_EQ(kept.size(), 3 * n);
+  std::vector<bool> is_kept(tris.size(), false);
+  for (size_t k = 0; k < kept.size(); k += 3) is_kept[kept[k] / 3] = true;
+  size_t covering = 0, dropped_empty = 0;
+  for (size_t t = 0; t < tris.size(); ++t) {
+    const Eigen::Vector2f a = pos[tris[t][0]].head<2>(), b = pos[tris[t][1]].head<2>(), c = pos[tris[t][2]].head<2>();
+    bool covers = false;
+    for (int y = 0; y < h && !covers; ++y) {
+      for (int x = 0; x < w && !covers; ++x) covers = Contains(a, b, c, Eigen::Vector2f(x + 0.5f, y + 0.5f));
+    }
+    covering += covers;
+    if (covers) {
+      ASSERT_TRUE(is_kept[t]) << "triangle " << t << " covers a pixel centre but was dropped: (" << a.transpose()
+                              << ") (" << b.transpose() << ") (" << c.transpose() << ")";
+    } else {
+      dropped_empty += !is_kept[t];
+    }
+  }
+  // Most triangles that cover nothing go (those whose box holds a centre stay).
+  EXPECT_GT(covering, 10'000u);
+  EXPECT_GT(dropped_empty, (tris.size() - covering) / 2) << covering << " covering";
+  // Kept triangles keep their order.
+  for (size_t k = 3; k < kept.size(); k += 3) ASSERT_LT(kept[k - 3], kept[k]);
+
+  std::vector<Vec3f> behind = {Vec3f(10, 10, 0), Vec3f(10.2f, 10, 2), Vec3f(10, 10.2f, 0)};
+  std::vector<std::array<unsigned, 3>> one = {{0, 1, 2}};
+  EXPECT_EQ(render::KeepCoveringTriangles(perspective, w, h, behind, one, kept), 1u);
+}
+
+TEST(SubpixelCull, FineMeshRendersTheSameBytesWithAndWithout) {
+  CLEARFLOW_REQUIRE_RENDERER(r);
+  for (const float opacity : {1.0f, 0.5f}) {  // opaque pass and weighted blended OIT
+    render::Scene scene;
+    scene.meshes.push_back(render::MakeTorus(Vec3f::Zero(), 1.0f, 0.4f, 600, 250));  // 300,000 triangles
+    scene.meshes[0].opacity = opacity;
+    ASSERT_GE(scene.meshes[0].triangles.size(), render::kSubpixelCullMinTriangles);
+    auto prepared = r->Prepare(scene);
+    ASSERT_TRUE(prepared.ok()) << prepared.status();
+    const render::Camera camera = FitCamera(scene, 1, 30, 35);
+    render::RenderSettings s;
+    s.width = 320;
+    s.height = 240;
+    s.read_depth = true;
+    s.silhouettes = opacity == 1.0f;
+    auto culled = r->Render(**prepared, camera, s);
+    s.subpixel_culling = false;
+    auto whole = r->Render(**prepared, camera, s);
+    ASSERT_TRUE(culled.ok() && whole.ok());
+    EXPECT_GT(culled->culled_triangles, scene.meshes[0].triangles.size() / 4) << "opacity " << opacity;
+    EXPECT_EQ(whole->culled_triangles, 0u);
+    EXPECT_EQ(culled->image.rgba, whole->image.rgba) << "opacity " << opacity;
+    EXPECT_EQ(culled->depth, whole->depth) << "opacity " << opacity;
+  }
+}
+
+}  // namespace
+}  // namespace clearflow::golden
