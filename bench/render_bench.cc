@@ -3,6 +3,7 @@
 //   clearflow_render_bench [--frames N] [--case all|glyphs|mesh|oit|png|ttff|one|expanded] [--png-dir D]
 //                          [--mesh-raw F] [--points-raw F]   (the anchor's own geometry, see below)
 //                          [--lighting auto|pixel|vertex] [--size WxH] [--gradient] [--no-subpixel-cull]
+//                          [--impostors auto|always|never]
 // `--case ttff` is meant to run in a fresh process: it times context creation + shader
 // compilation + scene upload + the first frame, from the start of main().
 #include <time.h>
@@ -184,6 +185,7 @@ const char* g_png_dir = nullptr;  // --png-dir: save the last frame of each case
 
 int g_width = 1024, g_height = 768;
 clearflow::render::Lighting g_lighting = clearflow::render::Lighting::kAuto;  // --lighting auto|pixel|vertex
+clearflow::render::RenderSettings::Impostors g_impostors = clearflow::render::RenderSettings::Impostors::kAuto;  // --impostors
 bool g_subpixel_cull = true;  // --no-subpixel-cull: draw every triangle (subpixel_cull.h), to measure it
 bool g_gradient = false;  // --gradient: the default gradient background (what the server draws)
 int g_msaa = 0;  // the VTK anchors ran without MSAA; --case msaa measures 4x  // --size WxH (diagnostics: fill- vs vertex-bound)
@@ -195,6 +197,7 @@ RenderSettings Settings() {
   s.msaa_samples = g_msaa;
   s.lighting = g_lighting;
   s.subpixel_culling = g_subpixel_cull;
+  s.glyph_impostors = g_impostors;
   if (!g_gradient) s.background_top = s.background_bottom = {0.1f, 0.1f, 0.15f, 1};
   return s;
 }
@@ -257,6 +260,11 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--points-raw") && i + 1 < argc) g_points_raw = argv[++i];
     else if (!std::strcmp(argv[i], "--gradient")) g_gradient = true;
     else if (!std::strcmp(argv[i], "--no-subpixel-cull")) g_subpixel_cull = false;
+    else if (!std::strcmp(argv[i], "--impostors") && i + 1 < argc) {
+      const std::string mode = argv[++i];
+      using Impostors = clearflow::render::RenderSettings::Impostors;
+      g_impostors = mode == "always" ? Impostors::kAlways : mode == "never" ? Impostors::kNever : Impostors::kAuto;
+    }
     else if (!std::strcmp(argv[i], "--lighting") && i + 1 < argc) {
       const std::string mode = argv[++i];
       g_lighting = mode == "pixel"    ? clearflow::render::Lighting::kPerPixel

@@ -152,6 +152,15 @@ class Builder {
 
 }  // namespace
 
+GlyphMesh BuildImpostorQuad() {
+  GlyphMesh mesh;
+  for (const auto& [u, w] : {std::pair{-1.0f, -1.0f}, {1.0f, -1.0f}, {-1.0f, 1.0f}, {1.0f, 1.0f}}) {
+    mesh.vertices.push_back({{u, w, 0}, {0, 0, 1}, kPartRigid, 1});
+  }
+  mesh.indices = {0, 1, 2, 2, 1, 3};
+  return mesh;
+}
+
 GlyphMesh BuildGlyphMesh(GlyphKind kind, bool low_detail) {
   GlyphMesh mesh;
   Builder b(mesh);

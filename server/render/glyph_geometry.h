@@ -31,8 +31,19 @@ inline constexpr float kPartRigid = 0, kPartSigmaPlus = 1, kPartSigmaMinus = 2, 
 // Sets of at least this many instances use the low-detail shape (fewer sides): in a dense field
 // each glyph covers a few pixels and vertex work dominates a software rasterizer.
 inline constexpr size_t kLowDetailInstances = 20000;
-inline constexpr int kNumGlyphUnits = 8;  // index = 2 * kind + low_detail
+// Units 0-7: index = 2 * kind + low_detail; unit 8: the camera-facing quad of ray-cast arrows.
+inline constexpr int kImpostorUnit = 8;
+inline constexpr int kNumGlyphUnits = 9;
 GlyphMesh BuildGlyphMesh(GlyphKind kind, bool low_detail);
+
+// Arrow impostors (RenderSettings::glyph_impostors): per instance one quad facing the camera and,
+// per pixel, an exact ray cast against the round shaft, cone and caps, depth written per pixel
+// (shaders.h kImpostorVertex / kImpostorFragment). 2 triangles instead of 18 where a software
+// rasterizer pays per triangle, and round instead of 4-sided shafts; but every covered pixel pays
+// the ray cast with no early depth test, so only dense sets whose arrows are short on screen use
+// them under kAuto.
+GlyphMesh BuildImpostorQuad();
+inline constexpr double kImpostorMaxPixels = 24.0;  // mean arrow length on screen, kAuto
 
 // Area-weighted vertex normals (the cross product's length is twice the triangle area, so summing
 // unnormalized face normals weights by area). Degenerate vertices get +z.

@@ -283,7 +283,31 @@ std::vector<GlyphDraw::Cell> SortIntoCells(std::vector<float>& data) {
   return cells;
 }
 
-absl::Status AddGlyphs(size_t index, const GlyphSet& gs, const std::array<GlyphUnit, 8>& units,
+// Vertex array of instanced glyphs: the unit shape at binding 0 (position, normal, part + tint),
+// the instance records at binding 1 (position, rotation columns, scale, colour, params).
+GLuint GlyphVao(const GlyphUnit& unit, GLuint instance_vbo) {
+  GLuint vao = 0;
+  glCreateVertexArrays(1, &vao);
+  glVertexArrayVertexBuffer(vao, 0, unit.vbo, 0, sizeof(GlyphVertex));
+  glVertexArrayVertexBuffer(vao, 1, instance_vbo, 0, kInstanceFloats * sizeof(float));
+  glVertexArrayBindingDivisor(vao, 1, 1);
+  glVertexArrayElementBuffer(vao, unit.ibo);
+  const GLuint voff[3] = {0, 3, 6}, vsize[3] = {3, 3, 2};
+  for (GLuint a = 0; a < 3; ++a) {
+    glEnableVertexArrayAttrib(vao, a);
+    glVertexArrayAttribFormat(vao, a, static_cast<GLint>(vsize[a]), GL_FLOAT, GL_FALSE, voff[a] * sizeof(float));
+    glVertexArrayAttribBinding(vao, a, 0);
+  }
+  const GLuint ioff[7] = {0, 3, 6, 9, 12, 15, 19}, isize[7] = {3, 3, 3, 3, 3, 4, 4};
+  for (GLuint a = 0; a < 7; ++a) {
+    glEnableVertexArrayAttrib(vao, 3 + a);
+    glVertexArrayAttribFormat(vao, 3 + a, static_cast<GLint>(isize[a]), GL_FLOAT, GL_FALSE, ioff[a] * sizeof(float));
+    glVertexArrayAttribBinding(vao, 3 + a, 1);
+  }
+  return vao;
+}
+
+absl::Status AddGlyphs(size_t index, const GlyphSet& gs, const std::array<GlyphUnit, kNumGlyphUnits>& units,
                        PreparedSceneImpl& out, Bounds& bounds, size_t& triangles) {
   const std::string label = Label("glyph set", index, gs.name);
   if (gs.instances.size() > kMaxGlyphInstances) {
@@ -331,6 +355,15 @@ absl::Status AddGlyphs(size_t index, const GlyphSet& gs, const std::array<GlyphU
   if (gs.instances.empty()) return absl::OkStatus();
   GlyphDraw d;
   d.kind = gs.kind;
+  Bounds positions;
+  double length = 0;
+  for (const GlyphInstance& g : gs.instances) {
+    positions.Add(g.position);
+    length += std::abs(g.scale.z());
+  }
+  d.lo = positions.lo;
+  d.hi = positions.hi;
+  d.mean_length = static_cast<float>(length / static_cast<double>(gs.instances.size()));
   d.unit = 2 * static_cast<int>(gs.kind) + (gs.instances.size() >= kLowDetailInstances ? 1 : 0);
   const GlyphUnit& unit = units[static_cast<size_t>(d.unit)];
   d.opacity = set_opacity;
@@ -339,26 +372,10 @@ absl::Status AddGlyphs(size_t index, const GlyphSet& gs, const std::array<GlyphU
     if (data[b].empty()) continue;
     // Transparent instances need no order (weighted blended OIT does not write depth).
     if (b == 0 && data[b].size() / kInstanceFloats >= kLowDetailInstances) d.cells = SortIntoCells(data[b]);
-    glCreateVertexArrays(1, &d.vao[b]);
     glCreateBuffers(1, &d.instance_vbo[b]);
     glNamedBufferStorage(d.instance_vbo[b], static_cast<GLsizeiptr>(data[b].size() * sizeof(float)), data[b].data(), 0);
-    const GLuint vao = d.vao[b];
-    glVertexArrayVertexBuffer(vao, 0, unit.vbo, 0, sizeof(GlyphVertex));
-    glVertexArrayVertexBuffer(vao, 1, d.instance_vbo[b], 0, kInstanceFloats * sizeof(float));
-    glVertexArrayBindingDivisor(vao, 1, 1);
-    glVertexArrayElementBuffer(vao, unit.ibo);
-    const GLuint voff[3] = {0, 3, 6}, vsize[3] = {3, 3, 2};
-    for (GLuint a = 0; a < 3; ++a) {
-      glEnableVertexArrayAttrib(vao, a);
-      glVertexArrayAttribFormat(vao, a, static_cast<GLint>(vsize[a]), GL_FLOAT, GL_FALSE, voff[a] * sizeof(float));
-      glVertexArrayAttribBinding(vao, a, 0);
-    }
-    const GLuint ioff[7] = {0, 3, 6, 9, 12, 15, 19}, isize[7] = {3, 3, 3, 3, 3, 4, 4};
-    for (GLuint a = 0; a < 7; ++a) {
-      glEnableVertexArrayAttrib(vao, 3 + a);
-      glVertexArrayAttribFormat(vao, 3 + a, static_cast<GLint>(isize[a]), GL_FLOAT, GL_FALSE, ioff[a] * sizeof(float));
-      glVertexArrayAttribBinding(vao, 3 + a, 1);
-    }
+    d.vao[b] = GlyphVao(unit, d.instance_vbo[b]);
+    if (gs.kind == GlyphKind::kArrow) d.impostor_vao[b] = GlyphVao(units[kImpostorUnit], d.instance_vbo[b]);
     d.count[b] = static_cast<GLsizei>(data[b].size() / kInstanceFloats);
     if (b == 1) out.has_transparent = true;
   }
@@ -383,12 +400,13 @@ PreparedSceneImpl::~PreparedSceneImpl() {
   }
   for (GlyphDraw& g : glyphs) {
     glDeleteVertexArrays(2, g.vao.data());
+    glDeleteVertexArrays(2, g.impostor_vao.data());
     glDeleteBuffers(2, g.instance_vbo.data());
   }
 }
 
 absl::StatusOr<std::unique_ptr<PreparedSceneImpl>> UploadScene(const Scene& scene,
-                                                                const std::array<GlyphUnit, 8>& units) {
+                                                                const std::array<GlyphUnit, kNumGlyphUnits>& units) {
   if (scene.Empty()) {
     return absl::InvalidArgumentError("scene is empty: it has no meshes, polylines or glyph sets to draw");
   }

@@ -8,6 +8,7 @@
 
 #include "absl/status/statusor.h"
 #include "server/render/gl_program.h"
+#include "server/render/glyph_geometry.h"
 #include "server/render/renderer.h"
 
 namespace clearflow::render {
@@ -60,6 +61,11 @@ struct GlyphDraw {
   int unit = 0;  // index into the renderer's unit shapes (2 * kind + low_detail)
   // [0] opaque instances, [1] transparent ones.
   std::array<GLuint, 2> vao{}, instance_vbo{};
+  // Arrow sets: the same instances on the impostor quad (kImpostorUnit), the mean arrow length and
+  // the box of the positions, for the per-frame choice (RenderSettings::glyph_impostors).
+  std::array<GLuint, 2> impostor_vao{};
+  float mean_length = 0;
+  Vec3f lo = Vec3f::Zero(), hi = Vec3f::Zero();
   std::array<GLsizei, 2> count{};
   float opacity = 1;
   bool cull = true;  // false when an instance mirrors the shape (negative scale / q3 < q1)
@@ -96,6 +102,6 @@ class PreparedSceneImpl : public PreparedScene {
 
 // Validates and uploads; `units` are the renderer's unit glyph buffers indexed by 2 * GlyphKind + low_detail.
 absl::StatusOr<std::unique_ptr<PreparedSceneImpl>> UploadScene(const Scene& scene,
-                                                                const std::array<GlyphUnit, 8>& units);
+                                                                const std::array<GlyphUnit, kNumGlyphUnits>& units);
 
 }  // namespace clearflow::render

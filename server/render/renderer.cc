@@ -70,6 +70,7 @@ struct Renderer::Impl {
   std::array<GLuint, 2> glyph_prog{};                // box plots (parts placed from the params)
   std::array<GLuint, 2> rigid_prog{};                // arrows, vorticity glyphs: scaled unit shapes
   std::array<GLuint, 2> hatch_prog{};                // strain ellipsoids (rigid + compression rings)
+  std::array<GLuint, 2> impostor_prog{};             // ray-cast arrows (kImpostorUnit)
   std::array<GLuint, 2> line_prog{};
   GLuint bg_prog = 0, composite_prog = 0, edge_prog = 0;
   GLuint empty_vao = 0;
@@ -91,7 +92,7 @@ struct Renderer::Impl {
     }
     for (size_t oit = 0; oit < 2; ++oit) {
       for (GLuint p : {mesh_prog[0][oit], mesh_prog[1][oit], glyph_prog[oit], rigid_prog[oit], hatch_prog[oit],
-                       line_prog[oit]}) {
+                       impostor_prog[oit], line_prog[oit]}) {
         glDeleteProgram(p);
       }
     }
@@ -102,7 +103,7 @@ struct Renderer::Impl {
   // Links the scene programs of one pass: "#version" + defines + the shared lighting snippet + the
   // stage (shaders.h).
   absl::Status LinkScenePrograms(int oit) {
-    auto source = [oit](const char* body, int vertex_lit, int rigid, int hatch, bool fragment) {
+    auto source = [oit](const std::string& body, int vertex_lit, int rigid, int hatch, bool fragment) {
       std::string s = absl::StrFormat("%s#define VERTEX_LIT %d\n#define RIGID %d\n#define HATCH %d\n#define OIT %d\n",
                                       shaders::kVersion, vertex_lit, rigid, hatch, oit);
       s += shaders::kShading;
@@ -118,13 +119,16 @@ struct Renderer::Impl {
                                    source(shaders::kMeshFragment, lit, 0, 0, true)));
     }
     auto glyph = [&](const char* label, int rigid, int hatch) {
-      return LinkProgram(absl::StrCat(label, pass), source(shaders::kGlyphVertex, 0, rigid, hatch, false), "",
+      return LinkProgram(absl::StrCat(label, pass), source(std::string(shaders::kGlyphInstance) + shaders::kGlyphVertex, 0, rigid, hatch, false), "",
                          source(shaders::kGlyphFragment, 0, rigid, hatch, true));
     };
     ASSIGN_OR_RETURN(glyph_prog[o], glyph("glyph (box plot)", 0, 0));
     ASSIGN_OR_RETURN(rigid_prog[o], glyph("glyph", 1, 0));
     // Strain ellipsoids: HATCH adds the varyings of the compression rings only where they are used.
     ASSIGN_OR_RETURN(hatch_prog[o], glyph("glyph (hatched)", 1, 1));
+    ASSIGN_OR_RETURN(impostor_prog[o], LinkProgram(absl::StrCat("arrow impostor", pass),
+                                                   source(std::string(shaders::kGlyphInstance) + shaders::kImpostorVertex, 0, 1, 0, false), "",
+                                                   source(shaders::kImpostorFragment, 0, 1, 0, true)));
     ASSIGN_OR_RETURN(line_prog[o], LinkProgram(absl::StrCat("lit line", pass), source(shaders::kLineVertex, 0, 0, 0, false),
                                                std::string(shaders::kVersion) + shaders::kLineGeometry,
                                                source(shaders::kLineFragment, 0, 0, 0, true)));
@@ -144,7 +148,8 @@ struct Renderer::Impl {
     ASSIGN_OR_RETURN(edge_prog, LinkProgram("silhouette", shaders::kFullscreenVertex, "", shaders::kEdgeFragment));
     glCreateVertexArrays(1, &empty_vao);
     for (int k = 0; k < kNumGlyphUnits; ++k) {
-      const GlyphMesh mesh = BuildGlyphMesh(static_cast<GlyphKind>(k / 2), k % 2 == 1);
+      const GlyphMesh mesh =
+          k == kImpostorUnit ? BuildImpostorQuad() : BuildGlyphMesh(static_cast<GlyphKind>(k / 2), k % 2 == 1);
       GlyphUnit& u = units[static_cast<size_t>(k)];
       glCreateBuffers(1, &u.vbo);
       glCreateBuffers(1, &u.ibo);
@@ -259,6 +264,8 @@ struct Renderer::Impl {
     glVertexArrayElementBuffer(m.vao, m.ibo);
   }
 
+  std::vector<bool> impostors;  // per glyph set, this frame: drawn as ray-cast arrows
+
   // Draws the opaque (transparent_pass = false) or transparent items. `vertex_lit` holds the
   // shading-rate choice per mesh.
   void DrawItems(const PreparedSceneImpl& scene, bool transparent_pass, const Eigen::Matrix4f& view,
@@ -298,11 +305,13 @@ struct Renderer::Impl {
     }
     if (!scene.glyphs.empty()) {
       const size_t b = transparent_pass ? 1 : 0;
-      for (const GLuint prog : {rigid_prog[oit], glyph_prog[oit], hatch_prog[oit]}) {
+      for (const GLuint prog : {rigid_prog[oit], glyph_prog[oit], hatch_prog[oit], impostor_prog[oit]}) {
         bool used = false;
         for (size_t i = 0; i < scene.glyphs.size(); ++i) {
           const GlyphDraw& g = scene.glyphs[i];
-          const GLuint wanted = g.kind == GlyphKind::kStrainEllipsoid ? hatch_prog[oit]
+          const bool impostor = impostors[i];
+          const GLuint wanted = impostor                                ? impostor_prog[oit]
+                                : g.kind == GlyphKind::kStrainEllipsoid ? hatch_prog[oit]
                                 : g.kind == GlyphKind::kBoxPlot       ? glyph_prog[oit]
                                                                       : rigid_prog[oit];
           if (g.count[b] == 0 || wanted != prog) continue;
@@ -312,10 +321,11 @@ struct Renderer::Impl {
             used = true;
           }
           SetUniform(prog, "u_opacity", transparent_pass ? g.opacity : 1.0f);
-          // Glyphs are closed, outward-wound shapes: culling back faces halves triangle setup.
-          if (g.cull) glEnable(GL_CULL_FACE); else glDisable(GL_CULL_FACE);
-          glBindVertexArray(g.vao[b]);
-          const GLsizei index_count = units[static_cast<size_t>(g.unit)].index_count;
+          // Glyphs are closed, outward-wound shapes: culling back faces halves triangle setup (an
+          // impostor's quad faces the camera whichever way it winds).
+          if (g.cull && !impostor) glEnable(GL_CULL_FACE); else glDisable(GL_CULL_FACE);
+          glBindVertexArray(impostor ? g.impostor_vao[b] : g.vao[b]);
+          const GLsizei index_count = units[static_cast<size_t>(impostor ? kImpostorUnit : g.unit)].index_count;
           if (transparent_pass || g.cells.empty()) {
             glDrawElementsInstanced(GL_TRIANGLES, index_count, GL_UNSIGNED_INT, nullptr, g.count[b]);
             continue;
@@ -445,6 +455,15 @@ absl::StatusOr<Frame> Renderer::Render(const PreparedScene& base, const Camera& 
                                e.mean_triangle_area * ppu * ppu <= kSubpixelCullMaxPixels);
   }
   im.culled_triangles = 0;
+  im.impostors.clear();
+  for (const GlyphDraw& g : scene.glyphs) {
+    using Impostors = RenderSettings::Impostors;
+    const bool can = g.impostor_vao[0] != 0 || g.impostor_vao[1] != 0;
+    const bool dense = static_cast<size_t>(g.count[0]) + static_cast<size_t>(g.count[1]) >= kLowDetailInstances;
+    const double length_px = g.mean_length * PixelsPerUnit(g.lo, g.hi, view, proj, h);
+    im.impostors.push_back(can && (s.glyph_impostors == Impostors::kAlways ||
+                                   (s.glyph_impostors == Impostors::kAuto && dense && length_px <= kImpostorMaxPixels)));
+  }
   im.DrawItems(scene, false, view, proj, cam, range, s, vertex_lit);
   if (samples > 1) {
     glBlitNamedFramebuffer(t.ms_fbo, t.fbo, 0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT, GL_NEAREST);

@@ -45,6 +45,10 @@ struct RenderSettings {
   // whose triangles are below ~8 px on screen (shading_rate.h), where the images agree.
   Lighting lighting = Lighting::kAuto;
   bool read_depth = false;
+  // Arrows as ray-cast impostors (glyph_geometry.h): kAuto for dense sets (>= 20,000 arrows) whose
+  // mean arrow is <= kImpostorMaxPixels long on screen, always or never.
+  enum class Impostors { kAuto, kAlways, kNever };
+  Impostors glyph_impostors = Impostors::kAuto;
   // Skip the triangles of large meshes that cover no pixel centre (subpixel_cull.h): the same
   // image, cheaper on a software rasterizer. Off only to measure it; not with MSAA.
   bool subpixel_culling = true;

@@ -138,10 +138,9 @@ void main() {
 }
 )";
 
-inline constexpr const char* kGlyphVertex = R"(
-layout(location = 0) in vec3 a_pos;
-layout(location = 1) in vec3 a_normal;
-layout(location = 2) in vec2 a_part_tint;
+// Per-instance inputs of every glyph vertex stage (prepared_scene.cc GlyphVao, binding 1), and
+// the scale guard against zero (the normal transform divides by it). Prepended to the stage.
+inline constexpr const char* kGlyphInstance = R"(
 layout(location = 3) in vec3 i_pos;
 layout(location = 4) in vec3 i_rot0;
 layout(location = 5) in vec3 i_rot1;
@@ -151,13 +150,19 @@ layout(location = 8) in vec4 i_color;
 layout(location = 9) in vec4 i_params;
 uniform mat4 u_view;
 uniform mat4 u_proj;
+vec3 SafeScale(vec3 s) { return sign(s + 1e-30) * max(abs(s), vec3(1e-6)); }
+)";
+
+inline constexpr const char* kGlyphVertex = R"(
+layout(location = 0) in vec3 a_pos;
+layout(location = 1) in vec3 a_normal;
+layout(location = 2) in vec2 a_part_tint;
 out vec3 v_normal;
 flat out vec4 v_color;  // tint applied; constant per triangle (one part), so flat: no interpolation setup
 #if HATCH
 out vec3 v_local;
 flat out vec4 v_params;
 #endif
-vec3 SafeScale(vec3 s) { return sign(s + 1e-30) * max(abs(s), vec3(1e-6)); }
 void main() {
   vec3 s = SafeScale(i_scale);
 #if RIGID                     // plain anisotropic scale
@@ -221,6 +226,106 @@ void main() {
   Emit(Shade(base, v_normal, FragViewDir()), v_color.a * u_opacity);
 }
 )";
+
+// Arrow impostors (kImpostorUnit): the unit arrow of glyph_geometry.cc (shaft radius 0.06 over
+// z in [0, 0.7], head radius 0.16 over [0.7, 1], both capped at their base) ray-cast per pixel.
+// Vertex stage: a quad perpendicular to the direction to the eye that touches the glyph's
+// bounding sphere in front, half as long as the projected axis plus the head radius and a head
+// radius wide. Every point of the glyph lies behind that plane inside the sphere, so it projects
+// onto the plane nearer the sphere centre's projection than its own orthographic shadow, which the
+// quad holds: the quad covers the glyph (orthographic: exactly its shadow's box).
+inline constexpr const char* kImpostorVertex = R"(
+layout(location = 0) in vec3 a_pos;  // quad corner (+-1, +-1, 0)
+out vec3 v_ray;                // view-space point on the quad
+flat out vec3 v_base;          // view-space arrow base
+flat out vec3 v_ax0, v_ax1, v_ax2;  // rows of view -> unit-arrow coordinates
+flat out vec4 v_color;
+void main() {
+  vec3 s = SafeScale(i_scale);
+  mat3 vr = mat3(u_view) * mat3(i_rot0, i_rot1, i_rot2);  // unit-arrow axes in view space
+  vec3 base = (u_view * vec4(i_pos, 1.0)).xyz;
+  vec3 axis = vr[2] * s.z;
+  float radius = 0.16 * max(abs(s.x), abs(s.y));
+  vec3 mid = base + 0.5 * axis;
+  vec3 e = u_ortho != 0 ? vec3(0.0, 0.0, 1.0) : normalize(-mid);  // towards the eye
+  vec3 ap = axis - e * dot(axis, e);
+  float lap = length(ap);
+  vec3 u = lap > 1e-6 * (abs(s.z) + radius) ? ap / lap
+                                           : normalize(cross(e, abs(e.x) < 0.9 ? vec3(1, 0, 0) : vec3(0, 1, 0)));
+  vec3 w = cross(e, u);
+  float bound = sqrt(0.25 * dot(axis, axis) + radius * radius);
+  vec3 p = mid + e * bound + a_pos.x * (0.5 * lap + radius) * u + a_pos.y * radius * w;
+  v_ray = p;
+  v_base = base;
+  v_ax0 = vr[0] / s.x;
+  v_ax1 = vr[1] / s.y;
+  v_ax2 = vr[2] / s.z;
+  v_color = i_color;
+  gl_Position = u_proj * vec4(p, 1.0);
+}
+)";
+
+// Fragment stage: the eye ray in unit-arrow coordinates (an affine map keeps the ray parameter),
+// nearest hit of shaft, cone, base disc and head annulus; normal back through the transpose.
+inline constexpr const char* kImpostorFragment = R"(
+// The hit is never nearer than the quad (in front of the glyph): a GPU may test depth early
+// (llvmpipe 22.3 does not: writing depth makes it test after the shader).
+layout(depth_greater) out float gl_FragDepth;
+in vec3 v_ray;
+flat in vec3 v_base;
+flat in vec3 v_ax0, v_ax1, v_ax2;
+flat in vec4 v_color;
+uniform float u_opacity;
+const float kShaft = 0.06, kHead = 0.16, kNeck = 0.7;
+void main() {
+  vec3 ro = u_ortho != 0 ? vec3(v_ray.xy, 0.0) : vec3(0.0);
+  vec3 rd = u_ortho != 0 ? vec3(0.0, 0.0, -1.0) : v_ray;
+  vec3 q = ro - v_base;
+  vec3 o = vec3(dot(v_ax0, q), dot(v_ax1, q), dot(v_ax2, q));
+  vec3 d = vec3(dot(v_ax0, rd), dot(v_ax1, rd), dot(v_ax2, rd));
+  float t = 3.0e38;
+  vec3 n = vec3(0.0, 0.0, -1.0);
+  // Shaft: x^2 + y^2 = kShaft^2, 0 <= z <= kNeck (nearer root).
+  float a = dot(d.xy, d.xy), b = dot(o.xy, d.xy), oo = dot(o.xy, o.xy);
+  float disc = b * b - a * (oo - kShaft * kShaft);
+  if (disc >= 0.0 && a > 0.0) {
+    float th = (-b - sqrt(disc)) / a;
+    float z = o.z + th * d.z;
+    if (th > 0.0 && z >= 0.0 && z <= kNeck) { t = th; n = vec3(o.xy + th * d.xy, 0.0); }
+  }
+  // Caps facing -z: the shaft's base disc and the head's base annulus.
+  if (d.z != 0.0) {
+    float t0 = -o.z / d.z;
+    vec2 p0 = o.xy + t0 * d.xy;
+    if (t0 > 0.0 && t0 < t && dot(p0, p0) <= kShaft * kShaft) { t = t0; n = vec3(0.0, 0.0, -1.0); }
+    float t1 = (kNeck - o.z) / d.z;
+    vec2 p1 = o.xy + t1 * d.xy;
+    float r1 = dot(p1, p1);
+    if (t1 > 0.0 && t1 < t && r1 <= kHead * kHead) { t = t1; n = vec3(0.0, 0.0, -1.0); }
+  }
+  // Cone: x^2 + y^2 = k^2 (1 - z)^2 with k = kHead / (1 - kNeck), kNeck <= z <= 1.
+  const float k2 = (kHead / (1.0 - kNeck)) * (kHead / (1.0 - kNeck));
+  float ow = 1.0 - o.z, dw = -d.z;
+  float ca = a - k2 * dw * dw, cb = b - k2 * ow * dw, cc = oo - k2 * ow * ow;
+  float cd = cb * cb - ca * cc;
+  if (cd >= 0.0) {
+    float sq = sqrt(cd);
+    float r0 = abs(ca) > 1e-12 ? (-cb - sq) / ca : -0.5 * cc / cb;
+    float r1 = abs(ca) > 1e-12 ? (-cb + sq) / ca : r0;
+    float z0 = o.z + r0 * d.z, z1 = o.z + r1 * d.z;
+    if (r0 > 0.0 && r0 < t && z0 >= kNeck && z0 <= 1.0) { t = r0; vec3 h = o + r0 * d; n = vec3(h.xy, k2 * (1.0 - h.z)); }
+    if (r1 > 0.0 && r1 < t && z1 >= kNeck && z1 <= 1.0) { t = r1; vec3 h = o + r1 * d; n = vec3(h.xy, k2 * (1.0 - h.z)); }
+  }
+  if (t > 1.0e38) discard;
+  vec3 hit = ro + t * rd;
+  vec3 normal = normalize(v_ax0 * n.x + v_ax1 * n.y + v_ax2 * n.z);
+  float zn = u_ortho != 0 ? u_depth_coeffs.x * hit.z + u_depth_coeffs.y
+                          : (u_depth_coeffs.x * hit.z + u_depth_coeffs.y) / -hit.z;
+  gl_FragDepth = 0.5 * zn + 0.5;
+  Emit(Shade(v_color.rgb, normal, ViewDir(hit)), v_color.a * u_opacity, hit.z);
+}
+)";
+
 
 inline constexpr const char* kLineVertex = R"(
 layout(location = 0) in vec3 a_pos;

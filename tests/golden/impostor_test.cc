@@ -1,0 +1,111 @@
+// Arrow impostors (RenderSettings::glyph_impostors): ray-cast arrows look like the 10-sided mesh
+// arrows they replace (same silhouette and shading up to the facets), write a depth that matches the
+// mesh's, and kAuto picks them only for dense sets of short arrows.
+#include <cmath>
+#include <fstream>
+#include <string>
+
+#include "golden_env.h"
+#include "server/render/glyph_geometry.h"
+#include "server/render/image.h"
+#include "test_scenes.h"
+
+namespace clearflow::golden {
+namespace {
+
+using render::Vec3f;
+using Impostors = render::RenderSettings::Impostors;
+
+// Nine large arrows pointing every which way (one at the camera), full-detail mesh under kNever.
+render::Scene BigArrows() {
+  render::Scene scene;
+  render::GlyphSet set;
+  set.kind = render::GlyphKind::kArrow;
+  const Vec3f dirs[9] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 0}, {-1, 0.5f, 0.3f},
+                         {0.2f, -1, 0.4f}, {0.6f, 0.6f, 0.6f}, {-0.3f, -0.4f, 1}, {0.5f, -0.2f, -1}};
+  for (int i = 0; i < 9; ++i) {
+    const Vec3f p(float(i % 3) * 1.3f, float(i / 3) * 1.3f, 0);
+    set.instances.push_back(render::ArrowGlyph(p, dirs[i].normalized(), 1.0f, 1.0f, {0.3f, 0.55f, 0.85f, 1}));
+  }
+  scene.glyphs.push_back(set);
+  return scene;
+}
+
+struct Views {
+  render::Frame mesh, impostor;
+};
+
+Views RenderBoth(render::Renderer* r, const render::Scene& scene) {
+  auto prepared = r->Prepare(scene);
+  EXPECT_TRUE(prepared.ok()) << prepared.status();
+  render::Camera camera = FitCamera(scene, 1, 30, 35);
+  camera.distance *= 0.6f;  // closer: arrows a few dozen pixels long
+  render::RenderSettings s;
+  s.width = 384;
+  s.height = 384;
+  s.read_depth = true;
+  Views v;
+  s.glyph_impostors = Impostors::kNever;
+  auto a = r->Render(**prepared, camera, s);
+  s.glyph_impostors = Impostors::kAlways;
+  auto b = r->Render(**prepared, camera, s);
+  EXPECT_TRUE(a.ok() && b.ok());
+  if (a.ok()) v.mesh = std::move(*a);
+  if (b.ok()) v.impostor = std::move(*b);
+  return v;
+}
+
+TEST(Impostors, RayCastArrowsMatchTheMeshArrows) {
+  CLEARFLOW_REQUIRE_RENDERER(r);
+  const Views v = RenderBoth(r, BigArrows());
+  if (const char* dir = std::getenv("CLEARFLOW_IMPOSTOR_PNG")) {  // for a look by eye
+    for (const auto& [name, f] : {std::pair{"mesh", &v.mesh}, {"impostor", &v.impostor}}) {
+      auto png = render::EncodePng(f->image);
+      if (png.ok()) {
+        std::ofstream(std::string(dir) + "/arrows_" + name + ".png", std::ios::binary)
+            .write(reinterpret_cast<const char*>(png->data()), static_cast<std::streamsize>(png->size()));
+      }
+    }
+  }
+  // Silhouettes: pixels covered by one and not the other lie on the 10-gon facets' edges only.
+  size_t both = 0, either = 0, depth_far = 0;
+  for (size_t i = 0; i < v.mesh.depth.size(); ++i) {
+    const bool m = v.mesh.depth[i] < 1.0f, q = v.impostor.depth[i] < 1.0f;
+    both += m && q;
+    either += m || q;
+    if (m && q && std::abs(v.mesh.depth[i] - v.impostor.depth[i]) > 2e-3f) ++depth_far;
+  }
+  ASSERT_GT(either, 2000u) << "the arrows should cover a good part of the image";
+  EXPECT_GE(double(both) / double(either), 0.93) << both << " / " << either;
+  // (the 10-gon's faces lie up to 5% of a radius inside the round shaft: edge pixels differ)
+  EXPECT_LE(double(depth_far) / double(both), 0.06) << depth_far << " of " << both;
+  // Shading: the same lighting on the same surfaces, up to the facets.
+  const Comparison c = Compare(v.impostor.image, v.mesh.image, 24);
+  EXPECT_GE(c.psnr_db, 24.0) << c.ToString();
+  EXPECT_LE(c.bad_ratio, 0.06) << c.ToString();
+}
+
+TEST(Impostors, AutoUsesThemOnlyForDenseSetsOfShortArrows) {
+  CLEARFLOW_REQUIRE_RENDERER(r);
+  auto same = [&](const render::Scene& scene, Impostors mode) {
+    auto prepared = r->Prepare(scene);
+    EXPECT_TRUE(prepared.ok());
+    const render::Camera camera = FitCamera(scene, 1, 30, 35);
+    render::RenderSettings s;
+    s.width = 256;
+    s.height = 256;
+    auto a = r->Render(**prepared, camera, s);  // kAuto
+    s.glyph_impostors = mode;
+    auto b = r->Render(**prepared, camera, s);
+    return a.ok() && b.ok() && a->image.rgba == b->image.rgba;
+  };
+  // Nine big arrows: sparse, auto draws the meshes.
+  EXPECT_TRUE(same(BigArrows(), Impostors::kNever));
+  // 28^3 arrows a few pixels long: dense and short, auto ray-casts them.
+  const render::Scene dense = ArrowFieldScene(28);
+  ASSERT_GE(dense.glyphs[0].instances.size(), render::kLowDetailInstances);
+  EXPECT_TRUE(same(dense, Impostors::kAlways));
+}
+
+}  // namespace
+}  // namespace clearflow::golden
