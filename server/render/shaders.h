@@ -230,13 +230,12 @@ void main() {
 // Arrow impostors (kImpostorUnit): the unit arrow of glyph_geometry.cc (shaft radius 0.06 over
 // z in [0, 0.7], head radius 0.16 over [0.7, 1], both capped at their base) ray-cast per pixel.
 // Vertex stage: a quad perpendicular to the direction to the eye that touches the glyph's
-// bounding sphere in front, half as long as the projected axis plus the head radius and a head
-// radius wide. Every point of the glyph lies behind that plane inside the sphere, so it projects
-// onto the plane nearer the sphere centre's projection than its own orthographic shadow, which the
-// quad holds: the quad covers the glyph (orthographic: exactly its shadow's box).
+// bounding sphere in front and holds the glyph's orthographic shadow on that plane. Every point of
+// the glyph lies behind the plane inside the sphere, so it projects onto the plane nearer the sphere
+// centre's projection than its own shadow, and the quad is convex: it covers the glyph.
 inline constexpr const char* kImpostorVertex = R"(
 layout(location = 0) in vec3 a_pos;  // quad corner (+-1, +-1, 0)
-out vec3 v_ray;                // view-space point on the quad
+uniform vec2 u_viewport;
 flat out vec3 v_base;          // view-space arrow base
 flat out vec3 v_ax0, v_ax1, v_ax2;  // rows of view -> unit-arrow coordinates
 flat out vec4 v_color;
@@ -254,8 +253,22 @@ void main() {
                                            : normalize(cross(e, abs(e.x) < 0.9 ? vec3(1, 0, 0) : vec3(0, 1, 0)));
   vec3 w = cross(e, u);
   float bound = sqrt(0.25 * dot(axis, axis) + radius * radius);
-  vec3 p = mid + e * bound + a_pos.x * (0.5 * lap + radius) * u + a_pos.y * radius * w;
-  v_ray = p;
+  // In plane coordinates (u along the projected axis, w across) the shadow lies in squares of the
+  // shaft radius about the base and of the head radius about the neck, and the apex. A trapezoid
+  // holds them: the shaft's half-width at the base end, widening linearly to the head radius where
+  // the neck's square begins (a rectangle of the head radius when that is no smaller): ~25% fewer
+  // fragments than the rectangle for an arrow seen from the side.
+  float shaft = radius * (0.06 / 0.16);
+  float ub = -0.5 * lap, un = ub + 0.7 * lap;
+  float ul = min(ub - shaft, un - radius), ur = max(0.5 * lap, un + radius);
+  float run = (un - radius) - ul;
+  float wb = shaft, wt = run > 0.0 ? shaft + (radius - shaft) * (ur - ul) / run : 2.0 * radius;
+  if (wb + wt >= 2.0 * radius) wb = wt = radius;
+  // A quarter pixel of slack against rounding where the quad's edge meets the shadow's.
+  float px = 0.25 * 2.0 * (u_ortho != 0 ? 1.0 : length(mid)) / (u_proj[1][1] * u_viewport.y);
+  ul -= px; ur += px; wb += px; wt += px;
+  bool tip_end = a_pos.x > 0.0;
+  vec3 p = mid + e * bound + (tip_end ? ur : ul) * u + a_pos.y * (tip_end ? wt : wb) * w;
   v_base = base;
   v_ax0 = vr[0] / s.x;
   v_ax1 = vr[1] / s.y;
@@ -270,16 +283,18 @@ void main() {
 inline constexpr const char* kImpostorFragment = R"(
 // The hit is never nearer than the quad (in front of the glyph): a GPU may test depth early
 // (llvmpipe 22.3 does not: writing depth makes it test after the shader).
-layout(depth_greater) out float gl_FragDepth;
-in vec3 v_ray;
+// layout(depth_greater) out float gl_FragDepth;
 flat in vec3 v_base;
 flat in vec3 v_ax0, v_ax1, v_ax2;
 flat in vec4 v_color;
 uniform float u_opacity;
 const float kShaft = 0.06, kHead = 0.16, kNeck = 0.7;
 void main() {
-  vec3 ro = u_ortho != 0 ? vec3(v_ray.xy, 0.0) : vec3(0.0);
-  vec3 rd = u_ortho != 0 ? vec3(0.0, 0.0, -1.0) : v_ray;
+  // The eye ray through this pixel's centre, from the window position (not from an interpolated
+  // quad point: then the hit does not depend on the quad's shape, and there is no varying to set up).
+  vec2 xy = (gl_FragCoord.xy / u_viewport * 2.0 - 1.0) * u_ndc_to_view;
+  vec3 ro = u_ortho != 0 ? vec3(xy, 0.0) : vec3(0.0);
+  vec3 rd = u_ortho != 0 ? vec3(0.0, 0.0, -1.0) : vec3(xy, -1.0);
   vec3 q = ro - v_base;
   vec3 o = vec3(dot(v_ax0, q), dot(v_ax1, q), dot(v_ax2, q));
   vec3 d = vec3(dot(v_ax0, rd), dot(v_ax1, rd), dot(v_ax2, rd));

@@ -85,6 +85,34 @@ TEST(Impostors, RayCastArrowsMatchTheMeshArrows) {
   EXPECT_LE(c.bad_ratio, 0.06) << c.ToString();
 }
 
+// In a dense field the round arrows contain the 4-sided low-detail mesh arrows: wherever a mesh
+// arrow shows, an impostor at least as near shows too (up to silhouette pixels).
+TEST(Impostors, DenseRayCastArrowsHideNothingTheMeshArrowsShow) {
+  CLEARFLOW_REQUIRE_RENDERER(r);
+  const render::Scene dense = ArrowFieldScene(28);
+  auto prepared = r->Prepare(dense);
+  ASSERT_TRUE(prepared.ok()) << prepared.status();
+  const render::Camera camera = FitCamera(dense, 1, 30, 35);
+  render::RenderSettings s;
+  s.width = 256;
+  s.height = 256;
+  s.read_depth = true;
+  s.glyph_impostors = Impostors::kNever;
+  auto mesh = r->Render(**prepared, camera, s);
+  s.glyph_impostors = Impostors::kAlways;
+  auto impostor = r->Render(**prepared, camera, s);
+  ASSERT_TRUE(mesh.ok() && impostor.ok());
+  size_t mesh_nearer = 0, covered_mesh = 0, covered_impostor = 0;
+  for (size_t i = 0; i < mesh->depth.size(); ++i) {
+    covered_mesh += mesh->depth[i] < 1;
+    covered_impostor += impostor->depth[i] < 1;
+    mesh_nearer += mesh->depth[i] < impostor->depth[i] - 1e-3f;
+  }
+  ASSERT_GT(covered_mesh, 10000u);
+  EXPECT_GE(covered_impostor, covered_mesh);
+  EXPECT_LE(double(mesh_nearer) / double(covered_mesh), 0.015) << mesh_nearer << " of " << covered_mesh;
+}
+
 TEST(Impostors, AutoUsesThemOnlyForDenseSetsOfShortArrows) {
   CLEARFLOW_REQUIRE_RENDERER(r);
   auto same = [&](const render::Scene& scene, Impostors mode) {
