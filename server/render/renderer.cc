@@ -119,16 +119,18 @@ struct Renderer::Impl {
                                    source(shaders::kMeshFragment, lit, 0, 0, true)));
     }
     auto glyph = [&](const char* label, int rigid, int hatch) {
-      return LinkProgram(absl::StrCat(label, pass), source(std::string(shaders::kGlyphInstance) + shaders::kGlyphVertex, 0, rigid, hatch, false), "",
-                         source(shaders::kGlyphFragment, 0, rigid, hatch, true));
+      return LinkProgram(absl::StrCat(label, pass),
+                         source(std::string(shaders::kGlyphInstance) + shaders::kGlyphVertex, 0, rigid, hatch, false),
+                         "", source(shaders::kGlyphFragment, 0, rigid, hatch, true));
     };
     ASSIGN_OR_RETURN(glyph_prog[o], glyph("glyph (box plot)", 0, 0));
     ASSIGN_OR_RETURN(rigid_prog[o], glyph("glyph", 1, 0));
     // Strain ellipsoids: HATCH adds the varyings of the compression rings only where they are used.
     ASSIGN_OR_RETURN(hatch_prog[o], glyph("glyph (hatched)", 1, 1));
-    ASSIGN_OR_RETURN(impostor_prog[o], LinkProgram(absl::StrCat("arrow impostor", pass),
-                                                   source(std::string(shaders::kGlyphInstance) + shaders::kImpostorVertex, 0, 1, 0, false), "",
-                                                   source(shaders::kImpostorFragment, 0, 1, 0, true)));
+    ASSIGN_OR_RETURN(impostor_prog[o],
+                     LinkProgram(absl::StrCat("arrow impostor", pass),
+                                 source(std::string(shaders::kGlyphInstance) + shaders::kImpostorVertex, 0, 1, 0, false),
+                                 "", source(shaders::kImpostorFragment, 0, 1, 0, true)));
     ASSIGN_OR_RETURN(line_prog[o], LinkProgram(absl::StrCat("lit line", pass), source(shaders::kLineVertex, 0, 0, 0, false),
                                                std::string(shaders::kVersion) + shaders::kLineGeometry,
                                                source(shaders::kLineFragment, 0, 0, 0, true)));
@@ -248,11 +250,12 @@ struct Renderer::Impl {
     if (p.use_map) glBindBufferBase(GL_UNIFORM_BUFFER, 1, MapBuffer(p.map));
   }
 
-  // Draws only the triangles of `m` that can cover a pixel centre (subpixel_cull.h), from its
-  // per-frame index buffer; the VAO is bound.
   std::vector<bool> subpixel_cull;  // per mesh, this frame: draw only the covering triangles
   std::vector<unsigned> covering;
   size_t culled_triangles = 0;  // this frame's
+
+  // Draws only the triangles of `m` that can cover a pixel centre (subpixel_cull.h), from its
+  // per-frame index buffer; the VAO is bound.
   void DrawCoveringTriangles(const MeshDraw& m, const Eigen::Matrix4f& view_proj) {
     const size_t kept = KeepCoveringTriangles(view_proj, targets.width, targets.height, m.cull_positions,
                                               m.cull_triangles, covering);
