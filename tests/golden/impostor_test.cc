@@ -35,14 +35,17 @@ struct Views {
   render::Frame mesh, impostor;
 };
 
-Views RenderBoth(render::Renderer* r, const render::Scene& scene) {
+// The scene as mesh arrows (kNever) and as impostors (kAlways), colour and depth, size x size;
+// `closer` < 1 moves the fitted camera in.
+Views RenderBoth(render::Renderer* r, const render::Scene& scene, int size, float closer) {
   auto prepared = r->Prepare(scene);
   EXPECT_TRUE(prepared.ok()) << prepared.status();
+  if (!prepared.ok()) return {};
   render::Camera camera = FitCamera(scene, 1, 30, 35);
-  camera.distance *= 0.6f;  // closer: arrows a few dozen pixels long
+  camera.distance *= closer;
   render::RenderSettings s;
-  s.width = 384;
-  s.height = 384;
+  s.width = size;
+  s.height = size;
   s.read_depth = true;
   Views v;
   s.glyph_impostors = Impostors::kNever;
@@ -57,7 +60,7 @@ Views RenderBoth(render::Renderer* r, const render::Scene& scene) {
 
 TEST(Impostors, RayCastArrowsMatchTheMeshArrows) {
   CLEARFLOW_REQUIRE_RENDERER(r);
-  const Views v = RenderBoth(r, BigArrows());
+  const Views v = RenderBoth(r, BigArrows(), 384, 0.6f);  // arrows a few dozen pixels long
   if (const char* dir = std::getenv("CLEARFLOW_IMPOSTOR_PNG")) {  // for a look by eye
     for (const auto& [name, f] : {std::pair{"mesh", &v.mesh}, {"impostor", &v.impostor}}) {
       auto png = render::EncodePng(f->image);
@@ -89,24 +92,15 @@ TEST(Impostors, RayCastArrowsMatchTheMeshArrows) {
 // arrow shows, an impostor at least as near shows too (up to silhouette pixels).
 TEST(Impostors, DenseRayCastArrowsHideNothingTheMeshArrowsShow) {
   CLEARFLOW_REQUIRE_RENDERER(r);
-  const render::Scene dense = ArrowFieldScene(28);
-  auto prepared = r->Prepare(dense);
-  ASSERT_TRUE(prepared.ok()) << prepared.status();
-  const render::Camera camera = FitCamera(dense, 1, 30, 35);
-  render::RenderSettings s;
-  s.width = 256;
-  s.height = 256;
-  s.read_depth = true;
-  s.glyph_impostors = Impostors::kNever;
-  auto mesh = r->Render(**prepared, camera, s);
-  s.glyph_impostors = Impostors::kAlways;
-  auto impostor = r->Render(**prepared, camera, s);
-  ASSERT_TRUE(mesh.ok() && impostor.ok());
+  const Views v = RenderBoth(r, ArrowFieldScene(28), 256, 1.0f);
+  const auto& mesh = v.mesh;
+  const auto& impostor = v.impostor;
+  ASSERT_FALSE(mesh.depth.empty() || impostor.depth.empty());
   size_t mesh_nearer = 0, covered_mesh = 0, covered_impostor = 0;
-  for (size_t i = 0; i < mesh->depth.size(); ++i) {
-    covered_mesh += mesh->depth[i] < 1;
-    covered_impostor += impostor->depth[i] < 1;
-    mesh_nearer += mesh->depth[i] < impostor->depth[i] - 1e-3f;
+  for (size_t i = 0; i < mesh.depth.size(); ++i) {
+    covered_mesh += mesh.depth[i] < 1;
+    covered_impostor += impostor.depth[i] < 1;
+    mesh_nearer += mesh.depth[i] < impostor.depth[i] - 1e-3f;
   }
   ASSERT_GT(covered_mesh, 10000u);
   EXPECT_GE(covered_impostor, covered_mesh);
