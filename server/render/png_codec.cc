@@ -1,6 +1,11 @@
 // libpng classic write API into a std::vector (level and filter control), simplified API for reads.
+// Large frames with the SUB filter are deflated in parallel bands (see ParallelIdat) and handed to
+// libpng as one IDAT chunk.
+#include <omp.h>
 #include <png.h>
+#include <zlib.h>
 
+#include <algorithm>
 #include <csetjmp>
 #include <cstring>
 
@@ -15,6 +20,69 @@ void WriteToVector(png_structp png, png_bytep data, png_size_t length) {
   out->insert(out->end(), data, data + length);
 }
 void FlushNothing(png_structp) {}
+
+// Frames at least this large are deflated in parallel bands (a 1024x768 frame: ~9 ms in one
+// deflate on this VM, the largest part of an interactive frame after the render).
+constexpr size_t kParallelMinPixels = 256 * 1024;
+
+// The zlib stream of the IDAT chunk of an RGB(A) image with the SUB filter on every row, deflated
+// in `parts` bands of rows at once: each band is an independent raw deflate stream, every band but
+// the last ended by a sync flush (byte-aligned, not final), so the bands concatenate into one valid
+// deflate stream; the zlib header and the Adler-32 of all the filtered bytes (combined over the
+// bands) wrap it. The bands do not see each other's history, which costs ~1% in size.
+bool ParallelIdat(const Image& image, int channels, int level, int parts, std::vector<std::uint8_t>& out) {
+  const size_t w = static_cast<size_t>(image.width), h = static_cast<size_t>(image.height);
+  const size_t row_bytes = 1 + w * static_cast<size_t>(channels);
+  std::vector<std::vector<std::uint8_t>> bands(static_cast<size_t>(parts));
+  std::vector<uLong> adlers(static_cast<size_t>(parts)), lengths(static_cast<size_t>(parts));
+  bool ok = true;
+#pragma omp parallel for num_threads(parts) schedule(static, 1) reduction(&& : ok)
+  for (int part = 0; part < parts; ++part) {
+    const size_t r0 = h * static_cast<size_t>(part) / static_cast<size_t>(parts);
+    const size_t r1 = h * static_cast<size_t>(part + 1) / static_cast<size_t>(parts);
+    std::vector<std::uint8_t> filtered((r1 - r0) * row_bytes);
+    for (size_t y = r0; y < r1; ++y) {
+      const std::uint8_t* in = image.rgba.data() + y * w * 4;
+      std::uint8_t* row = filtered.data() + (y - r0) * row_bytes;
+      row[0] = 1;  // PNG filter type 1: SUB (each byte minus the same channel of the pixel before)
+      std::uint8_t prev[4] = {0, 0, 0, 0};
+      for (size_t x = 0; x < w; ++x) {
+        for (int c = 0; c < channels; ++c) {
+          const std::uint8_t v = in[x * 4 + static_cast<size_t>(c)];
+          row[1 + x * static_cast<size_t>(channels) + static_cast<size_t>(c)] = static_cast<std::uint8_t>(v - prev[c]);
+          prev[c] = v;
+        }
+      }
+    }
+    z_stream z{};
+    if (deflateInit2(&z, level, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK) {
+      ok = false;
+      continue;
+    }
+    std::vector<std::uint8_t>& band = bands[static_cast<size_t>(part)];
+    band.resize(deflateBound(&z, static_cast<uLong>(filtered.size())) + 16);
+    z.next_in = filtered.data();
+    z.avail_in = static_cast<uInt>(filtered.size());
+    z.next_out = band.data();
+    z.avail_out = static_cast<uInt>(band.size());
+    const int flush = part + 1 == parts ? Z_FINISH : Z_SYNC_FLUSH;
+    const int rc = deflate(&z, flush);
+    ok = (flush == Z_FINISH ? rc == Z_STREAM_END : rc == Z_OK) && z.avail_in == 0;
+    band.resize(band.size() - z.avail_out);
+    deflateEnd(&z);
+    adlers[static_cast<size_t>(part)] = adler32(adler32(0, nullptr, 0), filtered.data(), static_cast<uInt>(filtered.size()));
+    lengths[static_cast<size_t>(part)] = static_cast<uLong>(filtered.size());
+  }
+  if (!ok) return false;
+  uLong adler = adlers[0];
+  for (size_t i = 1; i < adlers.size(); ++i) adler = adler32_combine(adler, adlers[i], static_cast<z_off_t>(lengths[i]));
+  out.clear();
+  out.push_back(0x78);  // CMF: deflate, 32 KiB window
+  out.push_back(0x01);  // FLG: no dictionary, "fastest" level, (0x78 * 256 + 0x01) % 31 == 0
+  for (const auto& band : bands) out.insert(out.end(), band.begin(), band.end());
+  for (int shift = 24; shift >= 0; shift -= 8) out.push_back(static_cast<std::uint8_t>(adler >> shift));
+  return true;
+}
 
 }  // namespace
 
@@ -50,6 +118,16 @@ absl::StatusOr<std::vector<std::uint8_t>> EncodePng(const Image& image, const Pn
                options.keep_alpha ? PNG_COLOR_TYPE_RGBA : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
+  const int parts = std::min(omp_get_max_threads(), 4);
+  std::vector<std::uint8_t> idat;
+  if (options.filter == PNG_FILTER_SUB && parts > 1 &&
+      static_cast<size_t>(image.width) * static_cast<size_t>(image.height) >= kParallelMinPixels &&
+      ParallelIdat(image, options.keep_alpha ? 4 : 3, options.compression_level, parts, idat)) {
+    png_write_chunk(png, reinterpret_cast<png_const_bytep>("IDAT"), idat.data(), idat.size());
+    png_write_chunk(png, reinterpret_cast<png_const_bytep>("IEND"), nullptr, 0);
+    png_destroy_write_struct(&png, &info);
+    return out;
+  }
   if (!options.keep_alpha) png_set_filler(png, 0, PNG_FILLER_AFTER);  // drop the 4th byte
   for (int y = 0; y < image.height; ++y) {
     rows[static_cast<size_t>(y)] =

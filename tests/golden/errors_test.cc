@@ -137,6 +137,49 @@ TEST(RendererPng, RoundTripKeepsPixels) {
   EXPECT_FALSE(render::DecodePng({1, 2, 3}).ok());
 }
 
+// Frames of >= 256k pixels are deflated in parallel bands (png_codec.cc): libpng must read them back
+// exactly (it checks the zlib stream and its Adler-32), RGB and RGBA, odd sizes; and the size stays
+// in the range of libpng's own one-stream encoding (with its adaptive filters).
+TEST(RendererPng, ParallelBandsRoundTripExactly) {
+  for (const auto& [w, h] : {std::pair{1024, 768}, {1023, 257}, {4096, 64}}) {
+    render::Image img;
+    img.width = w;
+    img.height = h;
+    img.rgba.resize(size_t(w) * size_t(h) * 4);
+    uint32_t state = 12345;
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        uint8_t* p = &img.rgba[(size_t(y) * size_t(w) + size_t(x)) * 4];
+        state = state * 1664525u + 1013904223u;
+        const bool noise = (x / 64 + y / 64) % 3 == 0;  // flat, gradient and noisy regions
+        p[0] = uint8_t(noise ? state >> 24 : x * 255 / w);
+        p[1] = uint8_t(noise ? state >> 16 : y * 255 / h);
+        p[2] = uint8_t(noise ? state >> 8 : 128);
+        p[3] = uint8_t(noise ? state : 255);
+      }
+    }
+    for (const bool alpha : {false, true}) {
+      render::PngOptions options;
+      options.keep_alpha = alpha;
+      auto png = render::EncodePng(img, options);
+      ASSERT_TRUE(png.ok()) << png.status();
+      auto back = render::DecodePng(*png);
+      ASSERT_TRUE(back.ok()) << w << "x" << h << " alpha " << alpha << ": " << back.status();
+      ASSERT_EQ(back->width, w);
+      ASSERT_EQ(back->height, h);
+      for (size_t i = 0; i < img.rgba.size(); ++i) {
+        const uint8_t expected = (i % 4 == 3 && !alpha) ? 255 : img.rgba[i];
+        ASSERT_EQ(back->rgba[i], expected) << w << "x" << h << " alpha " << alpha << " byte " << i;
+      }
+      // One stream (adaptive filters are never banded) as the size reference.
+      options.filter = 0xF8;  // PNG_ALL_FILTERS
+      auto single = render::EncodePng(img, options);
+      ASSERT_TRUE(single.ok());
+      EXPECT_LE(double(png->size()), 1.5 * double(single->size())) << w << "x" << h;
+    }
+  }
+}
+
 TEST(ColorMaps, EndsMatchColorBrewerAndDivergingMiddleIsNeutral) {
   const render::Vec3f blues_hi = render::SampleColorMap(render::ColorMapId::kBlues, 1.0f);
   EXPECT_NEAR(blues_hi.x(), 0x08 / 255.0f, 1e-6f);
