@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
   size_t session_mb = 2048;
   size_t sessions_mb = 8192;
   size_t max_sessions = 1024;
+  size_t max_streams = 64;
   unsigned session_ttl_s = 1800;
   bool no_render = false;
   int workers = 0;
@@ -76,6 +77,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--max-sessions", max_sessions, "sessions that may exist at once")
       ->check(CLI::Range(size_t{1}, size_t{1} << 20))
+      ->capture_default_str();
+  app.add_option("--max-streams", max_streams, "interactive streams that may be open at once")
+      ->check(CLI::Range(size_t{1}, size_t{1} << 16))
       ->capture_default_str();
   app.add_option("--session-ttl", session_ttl_s, "default idle seconds before a session expires")
       ->capture_default_str();
@@ -131,6 +135,7 @@ int main(int argc, char** argv) {
   clearflow::server::WorkerPool pool({workers, max_queued});
   clearflow::server::ClearFlowServiceImpl service(registry, sessions, pool, renderer.get(),
                                                   renderer_error);
+  service.set_max_streams(max_streams);
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();

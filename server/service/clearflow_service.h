@@ -2,6 +2,9 @@
 // and results back into messages. No algorithm lives here.
 #pragma once
 
+#include <atomic>
+#include <memory>
+
 #include <functional>
 
 #include "clearflow/v1/clearflow_service.grpc.pb.h"
@@ -95,6 +98,9 @@ class ClearFlowServiceImpl final
                                v1::OperationProgress* response) override;
 
   OperationRegistry& operations() { return operations_; }
+  // Interact streams open at once; one more is refused with RESOURCE_EXHAUSTED naming
+  // --max-streams (each stream holds a thread and an uploaded scene).
+  void set_max_streams(size_t n) { max_streams_ = n; }
 
  private:
   // Runs one request (serve.cc): takes or makes its x-request-id, registers it for
@@ -163,6 +169,8 @@ class ClearFlowServiceImpl final
   OperationRegistry operations_;
   render::RenderThread* renderer_;
   std::string renderer_error_;
+  size_t max_streams_ = 64;
+  std::shared_ptr<std::atomic<size_t>> open_streams_ = std::make_shared<std::atomic<size_t>>(0);
 };
 
 }  // namespace clearflow::server

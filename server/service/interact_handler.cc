@@ -15,6 +15,7 @@
 // Lifetimes: the reactor is deleted by OnDone, which gRPC runs only after Finish and after
 // every started operation completed. The worker touches the reactor only under the shared
 // state's lock and never after it called Finish; the state is shared_ptr-owned by both.
+#include <atomic>
 #include <cctype>
 #include <chrono>
 #include <condition_variable>
@@ -120,9 +121,16 @@ struct StreamState {
 
 class InteractStream final : public grpc::ServerBidiReactor<v1::InteractRequest, v1::Frame> {
  public:
+  // `open` counts the server's open streams; `refusal`, when not OK, ends the stream at once.
   InteractStream(SessionStore& sessions, render::RenderThread* renderer,
-                 const std::string& renderer_error, LiveCompute compute)
-      : state_(std::make_shared<StreamState>()), compute_(std::move(compute)) {
+                 const std::string& renderer_error, LiveCompute compute,
+                 std::shared_ptr<std::atomic<size_t>> open, const grpc::Status& refusal)
+      : state_(std::make_shared<StreamState>()), compute_(std::move(compute)), open_(std::move(open)) {
+    if (!refusal.ok()) {
+      state_->finished = true;
+      Finish(refusal);
+      return;
+    }
     if (!renderer) {
       state_->finished = true;
       Finish(grpc::Status(grpc::StatusCode::UNAVAILABLE,
@@ -160,7 +168,10 @@ class InteractStream final : public grpc::ServerBidiReactor<v1::InteractRequest,
     state_->cv.notify_all();
   }
 
-  void OnDone() override { delete this; }
+  void OnDone() override {
+    open_->fetch_sub(1);
+    delete this;
+  }
 
  private:
   // Writes one frame and waits until gRPC took it; false when the client is gone.
@@ -319,6 +330,7 @@ class InteractStream final : public grpc::ServerBidiReactor<v1::InteractRequest,
 
   std::shared_ptr<StreamState> state_;
   LiveCompute compute_;
+  std::shared_ptr<std::atomic<size_t>> open_;
   v1::InteractRequest incoming_;
 };
 
@@ -411,7 +423,13 @@ grpc::ServerBidiReactor<v1::InteractRequest, v1::Frame>* ClearFlowServiceImpl::I
     RETURN_IF_ERROR(pool_.Run(session, [&] { result = compute_here(object, session, control); }));
     return result;
   };
-  return new InteractStream(sessions_, renderer_, renderer_error_, std::move(compute));
+  grpc::Status refusal = grpc::Status::OK;
+  if (open_streams_->fetch_add(1) >= max_streams_)
+    refusal = grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                           absl::StrCat("the server has the maximum of ", max_streams_,
+                                        " interactive streams open (--max-streams); close one"));
+  return new InteractStream(sessions_, renderer_, renderer_error_, std::move(compute),
+                            open_streams_, refusal);
 }
 
 }  // namespace clearflow::server

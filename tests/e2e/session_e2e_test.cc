@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -159,6 +160,70 @@ TEST_F(SessionLimitsE2eTest, SessionCountAndMemoryBudgetsNameTheirFlags) {
   ASSERT_TRUE(c.DeleteSession(a->name()).ok());
   EXPECT_TRUE(c.ComputeStreamlines(request).ok());
   EXPECT_TRUE(c.CreateSession(0).ok());
+}
+
+
+// --max-streams: one more Interact stream than allowed is refused naming the flag; closing one
+// makes room.
+class StreamLimitE2eTest : public CliSuite {
+ protected:
+  static void SetUpTestSuite() { StartServer({"--max-streams", "1"}); }
+};
+
+TEST_F(StreamLimitE2eTest, OneStreamTooManyIsRefusedNamingTheFlag) {
+  client::ClearFlowClient c(server_->address(), std::chrono::seconds(60));
+  auto session = c.CreateSession(0);
+  ASSERT_TRUE(session.ok()) << session.status();
+  v1::ComputeStreamlinesRequest lines;
+  lines.set_dataset("builtin/saddle");
+  lines.set_session(session->name());
+  v1::Vec3* seed = lines.add_seeds();
+  seed->set_x(0.1), seed->set_y(0.2), seed->set_z(0.3);
+  lines.mutable_params()->set_step(0.05);
+  auto object = c.ComputeStreamlines(lines);
+  ASSERT_TRUE(object.ok()) << object.status();
+  v1::InteractRequest first;
+  first.set_request_id(1);
+  first.set_session(session->name());
+  first.add_items()->set_object(object->object());
+  first.set_width(32);
+  first.set_height(32);
+  auto open = c.Interact();
+  ASSERT_TRUE(open->Write(first));
+  v1::Frame frame;
+  if (!open->Read(&frame)) {
+    const absl::Status s = open->Finish();
+    ASSERT_EQ(s.code(), absl::StatusCode::kUnavailable) << s;
+    GTEST_SKIP() << s;  // no EGL renderer here
+  }
+  {
+    auto extra = c.Interact();
+    extra->Write(first);
+    EXPECT_FALSE(extra->Read(&frame));
+    const absl::Status s = extra->Finish();
+    EXPECT_EQ(s.code(), absl::StatusCode::kResourceExhausted) << s;
+    EXPECT_NE(s.message().find("--max-streams"), std::string::npos) << s;
+  }
+  open->WritesDone();
+  while (open->Read(&frame)) {
+  }
+  EXPECT_TRUE(open->Finish().ok());
+  // The server counts the ended stream out when gRPC is done with it: allow it a moment.
+  bool served = false;
+  for (int attempt = 0; attempt < 50 && !served; ++attempt) {
+    auto again = c.Interact();
+    again->Write(first);
+    served = again->Read(&frame);
+    again->WritesDone();
+    while (again->Read(&frame)) {
+    }
+    const absl::Status s = again->Finish();
+    if (!served) {
+      ASSERT_EQ(s.code(), absl::StatusCode::kResourceExhausted) << s;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+  EXPECT_TRUE(served) << "a stream closed, but a new one is still refused";
 }
 
 }  // namespace
