@@ -9,7 +9,8 @@
 // mailbox and starts the next read at once, so reading never waits for rendering), a worker
 // thread (takes the newest request, rebuilds and uploads the scene only when the items
 // changed, renders on the shared render thread, encodes, writes one Frame and waits for the
-// write) and the render thread itself. The callback API is used because an error must end the
+// write) and the render thread itself. A live object's recomputation runs on the worker pool, on
+// the session's strand (see Interact below), and the server counts open streams (--max-streams). The callback API is used because an error must end the
 // stream with its status while a read is still outstanding, which the sync API cannot do.
 //
 // Lifetimes: the reactor is deleted by OnDone, which gRPC runs only after Finish and after
