@@ -10,8 +10,9 @@
 // thread (takes the newest request, rebuilds and uploads the scene only when the items
 // changed, renders on the shared render thread, encodes, writes one Frame and waits for the
 // write) and the render thread itself. A live object's recomputation runs on the worker pool, on
-// the session's strand (see Interact below), and the server counts open streams (--max-streams). The callback API is used because an error must end the
-// stream with its status while a read is still outstanding, which the sync API cannot do.
+// the session's strand (see Interact below), and the server counts open streams (--max-streams).
+// The callback API is used because an error must end the stream with its status while a read is
+// still outstanding, which the sync API cannot do.
 //
 // Lifetimes: the reactor is deleted by OnDone, which gRPC runs only after Finish and after
 // every started operation completed. The worker touches the reactor only under the shared
