@@ -170,16 +170,17 @@ GlyphMesh BuildGlyphMesh(GlyphKind kind, bool low_detail) {
       // Shaft radius 0.06, head radius 0.16 over the last 30%: reads as an arrow at 10 px. The low
       // detail version (4-sided shaft, 6-sided head, no hidden shaft cap: 18 triangles; vtkArrowSource has 30) is for
       // dense fields, where each arrow covers a few pixels.
+      constexpr float shaft = kArrowShaftRadius, head = kArrowHeadRadius, neck = kArrowNeck;
       if (lo) {  // 21 vertices, 18 triangles; a 2-3 px shaft needs no more than 4 sides
-        b.LowPrism(0.06f, 0.0f, 0.7f, 4);
-        b.LowFan(0.16f, 0.7f, 6);
-        b.LowCone(0.16f, 0.7f, 1.0f, 6);
+        b.LowPrism(shaft, 0.0f, neck, 4);
+        b.LowFan(head, neck, 6);
+        b.LowCone(head, neck, 1.0f, 6);
         break;
       }
-      b.Disc(0.06f, 0.0f, -1, 10);
-      b.Side(0.06f, 0.0f, 0.06f, 0.7f, 10);
-      b.Disc(0.16f, 0.7f, -1, 10);
-      b.Side(0.16f, 0.7f, 0.0f, 1.0f, 10);
+      b.Disc(shaft, 0.0f, -1, 10);
+      b.Side(shaft, 0.0f, shaft, neck, 10);
+      b.Disc(head, neck, -1, 10);
+      b.Side(head, neck, 0.0f, 1.0f, 10);
       break;
     }
     case GlyphKind::kVorticity: {

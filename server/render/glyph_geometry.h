@@ -31,6 +31,11 @@ inline constexpr float kPartRigid = 0, kPartSigmaPlus = 1, kPartSigmaMinus = 2, 
 // Sets of at least this many instances use the low-detail shape (fewer sides): in a dense field
 // each glyph covers a few pixels and vertex work dominates a software rasterizer.
 inline constexpr size_t kLowDetailInstances = 20000;
+// The unit arrow along +z: a shaft of this radius from 0 to the neck, then a cone from the head
+// radius at the neck to the apex at 1. The mesh arrows and the ray-cast impostors (whose shaders get
+// these as ARROW_SHAFT / ARROW_HEAD / ARROW_NECK) share them.
+inline constexpr float kArrowShaftRadius = 0.06f, kArrowHeadRadius = 0.16f, kArrowNeck = 0.7f;
+
 // Units 0-7: index = 2 * kind + low_detail; unit 8: the camera-facing quad of ray-cast arrows.
 inline constexpr int kImpostorUnit = 8;
 inline constexpr int kNumGlyphUnits = 9;

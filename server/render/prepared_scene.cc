@@ -323,6 +323,8 @@ absl::Status AddGlyphs(size_t index, const GlyphSet& gs, const std::array<GlyphU
   const float set_opacity = std::clamp(gs.opacity, 0.0f, 1.0f);
   std::array<std::vector<float>, 2> data;
   bool mirrored = false;
+  Bounds positions;  // of the instance positions, and their summed length: the impostor choice
+  double length = 0;
   for (size_t i = 0; i < gs.instances.size(); ++i) {
     const GlyphInstance& g = gs.instances[i];
     const Eigen::Vector4f q = g.rotation.coeffs();
@@ -351,16 +353,12 @@ absl::Status AddGlyphs(size_t index, const GlyphSet& gs, const std::array<GlyphU
     float extent = g.scale.cwiseAbs().maxCoeff();
     if (gs.kind == GlyphKind::kBoxPlot) extent = std::max({extent, std::abs(g.params[0]), std::abs(g.params[2]), std::abs(g.params[3])});
     bounds.Add(g.position, extent);
+    positions.Add(g.position);
+    length += std::abs(g.scale.z());
   }
   if (gs.instances.empty()) return absl::OkStatus();
   GlyphDraw d;
   d.kind = gs.kind;
-  Bounds positions;
-  double length = 0;
-  for (const GlyphInstance& g : gs.instances) {
-    positions.Add(g.position);
-    length += std::abs(g.scale.z());
-  }
   d.lo = positions.lo;
   d.hi = positions.hi;
   d.mean_length = static_cast<float>(length / static_cast<double>(gs.instances.size()));

@@ -5,7 +5,6 @@
 #include <cstring>
 #include <functional>
 #include <limits>
-#include <cstdlib>
 #include <map>
 
 #include "absl/strings/str_cat.h"
@@ -127,10 +126,12 @@ struct Renderer::Impl {
     ASSIGN_OR_RETURN(rigid_prog[o], glyph("glyph", 1, 0));
     // Strain ellipsoids: HATCH adds the varyings of the compression rings only where they are used.
     ASSIGN_OR_RETURN(hatch_prog[o], glyph("glyph (hatched)", 1, 1));
+    const std::string arrow = absl::StrFormat("#define ARROW_SHAFT %.9g\n#define ARROW_HEAD %.9g\n#define ARROW_NECK %.9g\n",
+                                              kArrowShaftRadius, kArrowHeadRadius, kArrowNeck);
     ASSIGN_OR_RETURN(impostor_prog[o],
                      LinkProgram(absl::StrCat("arrow impostor", pass),
-                                 source(std::string(shaders::kGlyphInstance) + shaders::kImpostorVertex, 0, 1, 0, false),
-                                 "", source(shaders::kImpostorFragment, 0, 1, 0, true)));
+                                 source(arrow + shaders::kGlyphInstance + shaders::kImpostorVertex, 0, 1, 0, false),
+                                 "", source(arrow + shaders::kImpostorFragment, 0, 1, 0, true)));
     ASSIGN_OR_RETURN(line_prog[o], LinkProgram(absl::StrCat("lit line", pass), source(shaders::kLineVertex, 0, 0, 0, false),
                                                std::string(shaders::kVersion) + shaders::kLineGeometry,
                                                source(shaders::kLineFragment, 0, 0, 0, true)));

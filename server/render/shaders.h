@@ -227,8 +227,9 @@ void main() {
 }
 )";
 
-// Arrow impostors (kImpostorUnit): the unit arrow of glyph_geometry.cc (shaft radius 0.06 over
-// z in [0, 0.7], head radius 0.16 over [0.7, 1], both capped at their base) ray-cast per pixel.
+// Arrow impostors (kImpostorUnit): the unit arrow of glyph_geometry.h (shaft radius ARROW_SHAFT over
+// z in [0, ARROW_NECK], head radius ARROW_HEAD over [ARROW_NECK, 1], both capped at their base),
+// ray-cast per pixel. The renderer defines the three from glyph_geometry.h.
 // Vertex stage: a quad perpendicular to the direction to the eye that touches the glyph's
 // bounding sphere in front and holds the glyph's orthographic shadow on that plane. Every point of
 // the glyph lies behind the plane inside the sphere, so it projects onto the plane nearer the sphere
@@ -244,7 +245,7 @@ void main() {
   mat3 vr = mat3(u_view) * mat3(i_rot0, i_rot1, i_rot2);  // unit-arrow axes in view space
   vec3 base = (u_view * vec4(i_pos, 1.0)).xyz;
   vec3 axis = vr[2] * s.z;
-  float radius = 0.16 * max(abs(s.x), abs(s.y));
+  float radius = ARROW_HEAD * max(abs(s.x), abs(s.y));
   vec3 mid = base + 0.5 * axis;
   vec3 e = u_ortho != 0 ? vec3(0.0, 0.0, 1.0) : normalize(-mid);  // towards the eye
   vec3 ap = axis - e * dot(axis, e);
@@ -258,8 +259,8 @@ void main() {
   // holds them: the shaft's half-width at the base end, widening linearly to the head radius where
   // the neck's square begins (a rectangle of the head radius when that is no smaller): ~25% fewer
   // fragments than the rectangle for an arrow seen from the side.
-  float shaft = radius * (0.06 / 0.16);
-  float ub = -0.5 * lap, un = ub + 0.7 * lap;
+  float shaft = radius * (ARROW_SHAFT / ARROW_HEAD);
+  float ub = -0.5 * lap, un = ub + ARROW_NECK * lap;
   float ul = min(ub - shaft, un - radius), ur = max(0.5 * lap, un + radius);
   float run = (un - radius) - ul;
   float wb = shaft, wt = run > 0.0 ? shaft + (radius - shaft) * (ur - ul) / run : 2.0 * radius;
@@ -288,7 +289,7 @@ flat in vec3 v_base;
 flat in vec3 v_ax0, v_ax1, v_ax2;
 flat in vec4 v_color;
 uniform float u_opacity;
-const float kShaft = 0.06, kHead = 0.16, kNeck = 0.7;
+const float kShaft = ARROW_SHAFT, kHead = ARROW_HEAD, kNeck = ARROW_NECK;
 void main() {
   // The eye ray through this pixel's centre, from the window position (not from an interpolated
   // quad point: then the hit does not depend on the quad's shape, and there is no varying to set up).
