@@ -253,13 +253,15 @@ struct Renderer::Impl {
 
   std::vector<bool> subpixel_cull;  // per mesh, this frame: draw only the covering triangles
   std::vector<unsigned> covering;
+  CullScratch cull_scratch;
   size_t culled_triangles = 0;  // this frame's
 
-  // Draws only the triangles of `m` that can cover a pixel centre (subpixel_cull.h), from its
-  // per-frame index buffer; the VAO is bound.
-  void DrawCoveringTriangles(const MeshDraw& m, const Eigen::Matrix4f& view_proj) {
+  // Draws only the triangles of `m` that can change the image (subpixel_cull.h: those that can
+  // cover a pixel centre, and in the opaque pass, of those, the ones not hidden behind the mesh's
+  // own), from its per-frame index buffer; the VAO is bound.
+  void DrawCoveringTriangles(const MeshDraw& m, const Eigen::Matrix4f& view_proj, bool opaque) {
     const size_t kept = KeepCoveringTriangles(view_proj, targets.width, targets.height, m.cull_positions,
-                                              m.cull_triangles, covering);
+                                              m.cull_triangles, covering, cull_scratch, opaque);
     culled_triangles += m.cull_triangles.size() - kept;
     if (kept == 0) return;
     glNamedBufferSubData(m.cull_ibo, 0, static_cast<GLsizeiptr>(covering.size() * sizeof(unsigned)), covering.data());
@@ -289,7 +291,7 @@ struct Renderer::Impl {
         SetPaint(mesh_prog[lit][oit], m.paint);
         glBindVertexArray(m.vao);
         if (subpixel_cull[i]) {
-          DrawCoveringTriangles(m, proj * view);
+          DrawCoveringTriangles(m, proj * view, !transparent_pass);
           continue;
         }
         glDrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr);

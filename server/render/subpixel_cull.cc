@@ -3,10 +3,28 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
+#include <bit>
 #include <cmath>
 
 namespace clearflow::render {
 namespace {
+
+constexpr uint32_t kKeep = 0xffffffffu;  // pixel[] marks (a pixel index is below width * height)
+constexpr uint32_t kDrop = 0xfffffffeu;
+// Triangles whose box holds up to (1 + kMaxExtra)^2 centres take part in the hidden test; pixel[]
+// then holds the first centre's index in the low 26 bits (8192 x 8192 at most) and the extra
+// centres per axis in bits 26-27 and 28-29 (never both 3: no clash with the marks).
+constexpr int kMaxExtra = 2;
+constexpr uint32_t kIndexMask = (1u << 26) - 1;
+constexpr uint32_t kNoBound = 0x7f800000u;  // +inf as float bits: no occluder
+constexpr float kBehind = -1e30f;  // window x of a vertex on or behind the eye plane
+// A centre is surely covered when it lies this far (px) inside every edge: llvmpipe snaps vertices
+// to 1/256 px, and our window coordinates may differ from its own in the last bits.
+constexpr float kInsideMargin = 1.0f / 32;
+// Depth margin: 16 steps of a 24-bit buffer, so that quantization cannot make a dropped fragment
+// tie with the occluder's.
+constexpr float kDepthMargin = 16.0f / 16777216.0f;
 
 // ceil for v >= 0 without a libm call (std::ceil is one on the x86-64 baseline).
 inline int CeilNonNegative(float v) {
@@ -14,19 +32,56 @@ inline int CeilNonNegative(float v) {
   return i + (static_cast<float>(i) < v ? 1 : 0);
 }
 
+// The edge functions of a triangle, oriented to be positive inside and offset by kInsideMargin
+// times the edge's length: all three positive at a point = the point lies that far inside.
+struct InsetEdges {
+  float ax, ay, bx, by, cx, cy;  // per edge: value = ax * x + bx * y + cx
+  bool valid;
+
+  InsetEdges(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c) {
+    const float area = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+    valid = area != 0.0f;
+    const float s = area > 0.0f ? 1.0f : -1.0f;
+    // Edge u -> v: s * ((v - u) x (q - u)) - margin * |v - u|, as A x + B y + C.
+    auto set = [&](const Eigen::Vector3f& u, const Eigen::Vector3f& v, float& A, float& B, float& C) {
+      const float dx = v.x() - u.x(), dy = v.y() - u.y();
+      A = -s * dy;
+      B = s * dx;
+      C = s * (dy * u.x() - dx * u.y()) - kInsideMargin * std::sqrt(dx * dx + dy * dy);
+    };
+    set(a, b, ax, bx, cx);
+    set(b, c, ay, by, cy);
+    float A, B, C;
+    set(c, a, A, B, C);
+    e2 = Eigen::Vector3f(A, B, C);
+  }
+  bool Inside(float x, float y) const {  // one branch-free test
+    return valid & (ax * x + bx * y + cx > 0.0f) & (ay * x + by * y + cy > 0.0f) & (e2.x() * x + e2.y() * y + e2.z() > 0.0f);
+  }
+  Eigen::Vector3f e2;
+};
+
+// Lowers `slot` to `value` if that is smaller. Relaxed loads and stores, no read-modify-write: two
+// threads lowering the same slot at once may leave the larger of their values, which is still the
+// far depth of a triangle that surely covers the centre, so still a valid (if looser) bound.
+inline void LowerBound(uint32_t& slot, uint32_t value) {
+  std::atomic_ref<uint32_t> a(slot);
+  if (value < a.load(std::memory_order_relaxed)) a.store(value, std::memory_order_relaxed);
+}
+
 }  // namespace
 
 size_t KeepCoveringTriangles(const Eigen::Matrix4f& view_proj, int width, int height,
                              const std::vector<Vec3f>& positions,
                              const std::vector<std::array<unsigned, 3>>& triangles, std::vector<unsigned>& kept,
-                             int threads) {
+                             CullScratch& scratch, bool drop_hidden, int threads) {
   if (threads <= 0) threads = omp_get_max_threads();
-  // Window coordinates shifted by -0.5, so that pixel centres sit on integers, as (x, y) pairs;
-  // x = -1e30 marks a vertex on or behind the eye plane (its triangles are kept).
+  // Window coordinates shifted by -0.5, so that pixel centres sit on integers, and window depth.
   const size_t nv = positions.size();
-  std::vector<Eigen::Vector2f> win(nv);
+  std::vector<Eigen::Vector3f>& win = scratch.window;
+  win.resize(nv);
   const float hw = 0.5f * static_cast<float>(width), hh = 0.5f * static_cast<float>(height);
-  const Eigen::Vector4f rx = view_proj.row(0), ry = view_proj.row(1), rw = view_proj.row(3);
+  const Eigen::Vector4f rx = view_proj.row(0), ry = view_proj.row(1), rz = view_proj.row(2), rw = view_proj.row(3);
 #pragma omp parallel for schedule(static) num_threads(threads) if (nv >= 65536)
   for (size_t i = 0; i < nv; ++i) {
     const Vec3f& p = positions[i];
@@ -34,12 +89,68 @@ size_t KeepCoveringTriangles(const Eigen::Matrix4f& view_proj, int width, int he
     const float inv = w > 0.0f ? 1.0f / w : 0.0f;
     const float x = ((rx[0] * p.x() + rx[1] * p.y() + rx[2] * p.z() + rx[3]) * inv + 1.0f) * hw - 0.5f;
     const float y = ((ry[0] * p.x() + ry[1] * p.y() + ry[2] * p.z() + ry[3]) * inv + 1.0f) * hh - 0.5f;
-    win[i] = w > 0.0f && std::isfinite(x) && std::isfinite(y) ? Eigen::Vector2f(x, y) : Eigen::Vector2f(-1e30f, 0.0f);
+    const float z = ((rz[0] * p.x() + rz[1] * p.y() + rz[2] * p.z() + rz[3]) * inv + 1.0f) * 0.5f;
+    win[i] = w > 0.0f && std::isfinite(x) && std::isfinite(y) && std::isfinite(z) ? Eigen::Vector3f(x, y, z)
+                                                                                   : Eigen::Vector3f(kBehind, 0, 0);
   }
   constexpr float kSlack = 1.0f / 64;
   const float max_x = static_cast<float>(width - 1), max_y = static_cast<float>(height - 1);
   const size_t nt = triangles.size();
+  std::vector<uint32_t>& pixel = scratch.pixel;
+  pixel.resize(nt);
+  if (drop_hidden) {
+    scratch.near_depth.resize(nt);
+    scratch.bound.assign(static_cast<size_t>(width) * static_cast<size_t>(height), kNoBound);
+  }
+  // Raw pointers, so that the outlined parallel loops do not reload them from the vectors.
+  float* const near_depth = scratch.near_depth.data();
+  uint32_t* const bound = scratch.bound.data();
+  uint32_t* const pix = pixel.data();
+  const Eigen::Vector3f* const wv = win.data();
+  const std::array<unsigned, 3>* const tris = triangles.data();
+  // Classify every triangle: no centre (drop), one centre (its index; an occluder of that pixel
+  // if it surely covers it), or keep.
+#pragma omp parallel for schedule(static) num_threads(threads) if (nt >= 65536)
+  for (size_t t = 0; t < nt; ++t) {
+    const std::array<unsigned, 3> tri = tris[t];
+    const Eigen::Vector3f a = wv[tri[0]], b = wv[tri[1]], c = wv[tri[2]];
+    if (a.x() < -1e29f || b.x() < -1e29f || c.x() < -1e29f) {
+      pix[t] = kKeep;
+      continue;
+    }
+    const float lo_x = std::max(std::min(std::min(a.x(), b.x()), c.x()) - kSlack, 0.0f);
+    const float hi_x = std::min(std::max(std::max(a.x(), b.x()), c.x()) + kSlack, max_x);
+    const float lo_y = std::max(std::min(std::min(a.y(), b.y()), c.y()) - kSlack, 0.0f);
+    const float hi_y = std::min(std::max(std::max(a.y(), b.y()), c.y()) + kSlack, max_y);
+    // Some integer in [lo, hi] on both axes? lo >= 0 here, so truncation is floor; hi < lo (also
+    // when hi < 0) leaves none.
+    const int cx = CeilNonNegative(lo_x), cy = CeilNonNegative(lo_y);
+    const bool covers = hi_x >= lo_x && hi_y >= lo_y && static_cast<int>(hi_x) >= cx && static_cast<int>(hi_y) >= cy;
+    if (!covers) {
+      pix[t] = kDrop;
+      continue;
+    }
+    const float z_near = std::min(std::min(a.z(), b.z()), c.z()), z_far = std::max(std::max(a.z(), b.z()), c.z());
+    const int ex = static_cast<int>(hi_x) - cx, ey = static_cast<int>(hi_y) - cy;  // extra centres per axis
+    if (!drop_hidden || ex > kMaxExtra || ey > kMaxExtra || z_near < 0.0f || z_far > 1.0f) {
+      pix[t] = kKeep;
+      continue;
+    }
+    const uint32_t at = static_cast<uint32_t>(cy) * static_cast<uint32_t>(width) + static_cast<uint32_t>(cx);
+    pix[t] = at | static_cast<uint32_t>(ex) << 26 | static_cast<uint32_t>(ey) << 28;
+    near_depth[t] = z_near;
+    const InsetEdges edges(a, b, c);
+    const uint32_t far_bits = std::bit_cast<uint32_t>(z_far);
+    for (int j = 0; j <= ey; ++j) {
+      for (int i = 0; i <= ex; ++i) {
+        if (edges.Inside(static_cast<float>(cx + i), static_cast<float>(cy + j))) {
+          LowerBound(bound[at + static_cast<uint32_t>(j * width + i)], far_bits);
+        }
+      }
+    }
+  }
   kept.resize(nt * 3);
+  unsigned* const out_idx = kept.data();
   // Each thread compacts its own contiguous range, then the ranges are moved together in order.
   std::vector<size_t> counts(static_cast<size_t>(threads) + 1, 0);
 #pragma omp parallel num_threads(threads) if (nt >= 65536)
@@ -48,24 +159,24 @@ size_t KeepCoveringTriangles(const Eigen::Matrix4f& view_proj, int width, int he
     const size_t begin = nt * me / team, end = nt * (me + 1) / team;
     size_t out = begin * 3;
     for (size_t t = begin; t < end; ++t) {
-      const auto& tri = triangles[t];
-      const Eigen::Vector2f& a = win[tri[0]];
-      const Eigen::Vector2f& b = win[tri[1]];
-      const Eigen::Vector2f& c = win[tri[2]];
-      const float lo_x = std::max(std::min(std::min(a.x(), b.x()), c.x()) - kSlack, 0.0f);
-      const float hi_x = std::min(std::max(std::max(a.x(), b.x()), c.x()) + kSlack, max_x);
-      const float lo_y = std::max(std::min(std::min(a.y(), b.y()), c.y()) - kSlack, 0.0f);
-      const float hi_y = std::min(std::max(std::max(a.y(), b.y()), c.y()) + kSlack, max_y);
-      // Some integer in [lo, hi] on both axes? lo >= 0 here, so truncation is floor; hi < lo
-      // (also when hi < 0) leaves none. Written unconditionally, kept by advancing `out`
-      // (t * 3 >= out, so this never overwrites a kept triangle of the range).
-      const bool behind = a.x() < -1e29f || b.x() < -1e29f || c.x() < -1e29f;
-      const bool covers = hi_x >= lo_x && hi_y >= lo_y && static_cast<int>(hi_x) >= CeilNonNegative(lo_x) &&
-                          static_cast<int>(hi_y) >= CeilNonNegative(lo_y);
-      kept[out] = tri[0];
-      kept[out + 1] = tri[1];
-      kept[out + 2] = tri[2];
-      out += behind || covers ? 3 : 0;
+      const uint32_t at = pix[t];
+      // Written unconditionally, kept by advancing `out` (t * 3 >= out, so this never overwrites
+      // a kept triangle of the range). A bound of +inf (no occluder) keeps the triangle.
+      bool keep = at == kKeep;
+      if (!keep && at != kDrop) {  // hidden only if behind the bound at every centre of its box
+        const uint32_t first = at & kIndexMask, ex = at >> 26 & 3, ey = at >> 28 & 3;
+        const float z = near_depth[t] - kDepthMargin;
+        for (uint32_t j = 0; j <= ey && !keep; ++j) {
+          for (uint32_t i = 0; i <= ex && !keep; ++i) {
+            keep = !(z > std::bit_cast<float>(bound[first + j * static_cast<uint32_t>(width) + i]));
+          }
+        }
+      }
+      const std::array<unsigned, 3> tri = tris[t];
+      out_idx[out] = tri[0];
+      out_idx[out + 1] = tri[1];
+      out_idx[out + 2] = tri[2];
+      out += keep ? 3 : 0;
     }
     counts[me + 1] = out - begin * 3;
 #pragma omp barrier

@@ -1,6 +1,7 @@
 // Sub-pixel culling (subpixel_cull.h): every triangle that covers a pixel centre is kept (checked
-// against a brute-force point-in-triangle test), tiny triangles between centres are dropped, and a
-// large fine mesh renders to the same bytes, colour and depth, with and without it.
+// against a brute-force point-in-triangle test), tiny triangles between centres are dropped, in
+// opaque draws so are those the mesh itself hides, and a large fine mesh renders to the same bytes,
+// colour and depth, with and without it.
 #include <cmath>
 #include <random>
 
@@ -49,7 +50,8 @@ TEST(SubpixelCull, KeepsEveryTriangleThatCoversAPixelCentre) {
   perspective(3, 2) = -1.0f;
   perspective(3, 3) = 0.5f;  // w = 0.5 - z
   std::vector<unsigned> kept;
-  const size_t n = render::KeepCoveringTriangles(view_proj, w, h, pos, tris, kept);
+  render::CullScratch scratch;
+  const size_t n = render::KeepCoveringTriangles(view_proj, w, h, pos, tris, kept, scratch);
   ASSERT_EQ(kept.size(), 3 * n);
   std::vector<bool> is_kept(tris.size(), false);
   for (size_t k = 0; k < kept.size(); k += 3) is_kept[kept[k] / 3] = true;
@@ -76,11 +78,82 @@ TEST(SubpixelCull, KeepsEveryTriangleThatCoversAPixelCentre) {
 
   std::vector<Vec3f> behind = {Vec3f(10, 10, 0), Vec3f(10.2f, 10, 2), Vec3f(10, 10.2f, 0)};
   std::vector<std::array<unsigned, 3>> one = {{0, 1, 2}};
-  EXPECT_EQ(render::KeepCoveringTriangles(perspective, w, h, behind, one, kept), 1u);
+  EXPECT_EQ(render::KeepCoveringTriangles(perspective, w, h, behind, one, kept, scratch), 1u);
+}
+
+// Orthographic map of world x, y in [0, w] x [0, h] to the viewport, world z = NDC z.
+Eigen::Matrix4f PixelProjection(int w, int h) {
+  Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
+  m(0, 0) = 2.0f / static_cast<float>(w);
+  m(0, 3) = -1.0f;
+  m(1, 1) = 2.0f / static_cast<float>(h);
+  m(1, 3) = -1.0f;
+  return m;
+}
+
+// A triangle about the centre of pixel (i, j) at NDC depth z that holds that centre well inside
+// and no other centre in its box.
+void AddPixelTriangle(int i, int j, float z, std::vector<Vec3f>& pos, std::vector<std::array<unsigned, 3>>& tris) {
+  const float x = static_cast<float>(i) + 0.5f, y = static_cast<float>(j) + 0.5f;
+  const unsigned n = static_cast<unsigned>(pos.size());
+  pos.push_back(Vec3f(x - 0.6f, y - 0.4f, z));
+  pos.push_back(Vec3f(x + 0.6f, y - 0.4f, z));
+  pos.push_back(Vec3f(x, y + 0.7f, z));
+  tris.push_back({n, n + 1, n + 2});
+}
+
+TEST(SubpixelCull, OpaqueDrawsDropWhatTheMeshItselfHides) {
+  const int w = 40, h = 30;
+  const Eigen::Matrix4f view_proj = PixelProjection(w, h);
+  std::vector<Vec3f> pos;
+  std::vector<std::array<unsigned, 3>> tris;
+  for (const float z : {0.5f, -0.5f}) {  // back layer first, then the front one with a hole at (20, 12)
+    for (int j = 10; j < 15; ++j) {
+      for (int i = 10; i < 30; ++i) {
+        if (z < 0 && i == 20 && j == 12) continue;
+        AddPixelTriangle(i, j, z, pos, tris);
+      }
+    }
+  }
+  const size_t back = 100;
+  // Behind the front layer by less than the depth margin: kept, the depth test decides.
+  AddPixelTriangle(11, 11, -0.5f + 1e-7f, pos, tris);
+  // A wide back triangle over pixels 12..13 of row 14 and the uncovered (14, 15): kept.
+  {
+    const unsigned n = static_cast<unsigned>(pos.size());
+    pos.push_back(Vec3f(12.3f, 14.3f, 0.7f));
+    pos.push_back(Vec3f(14.8f, 14.3f, 0.7f));
+    pos.push_back(Vec3f(14.8f, 15.8f, 0.7f));
+    tris.push_back({n, n + 1, n + 2});
+  }
+  // A back triangle over two covered pixels, (25, 11) and (26, 11): dropped.
+  {
+    const unsigned n = static_cast<unsigned>(pos.size());
+    pos.push_back(Vec3f(25.3f, 11.3f, 0.9f));
+    pos.push_back(Vec3f(26.8f, 11.3f, 0.9f));
+    pos.push_back(Vec3f(26.8f, 11.8f, 0.9f));
+    tris.push_back({n, n + 1, n + 2});
+  }
+  std::vector<unsigned> kept;
+  render::CullScratch scratch;
+  ASSERT_EQ(render::KeepCoveringTriangles(view_proj, w, h, pos, tris, kept, scratch, false), tris.size());
+  const size_t n = render::KeepCoveringTriangles(view_proj, w, h, pos, tris, kept, scratch, true);
+  std::vector<bool> is_kept(tris.size(), false);
+  for (size_t k = 0; k < kept.size(); k += 3) is_kept[kept[k] / 3] = true;
+  for (size_t t = 0; t < back; ++t) {
+    const bool under_hole = t == 2 * 20 + 10;  // row 12, column 20 of the back layer
+    EXPECT_EQ(is_kept[t], under_hole) << "back triangle " << t;
+  }
+  for (size_t t = back; t < back + 99; ++t) EXPECT_TRUE(is_kept[t]) << "front triangle " << t;
+  EXPECT_TRUE(is_kept[back + 99]) << "within the depth margin";
+  EXPECT_TRUE(is_kept[back + 100]) << "partly over an uncovered pixel";
+  EXPECT_FALSE(is_kept[back + 101]) << "hidden at both its centres";
+  EXPECT_EQ(n, 99u + 1 + 1 + 1);
 }
 
 TEST(SubpixelCull, FineMeshRendersTheSameBytesWithAndWithout) {
   CLEARFLOW_REQUIRE_RENDERER(r);
+  size_t opaque_culled = 0;
   for (const float opacity : {1.0f, 0.5f}) {  // opaque pass and weighted blended OIT
     render::Scene scene;
     scene.meshes.push_back(render::MakeTorus(Vec3f::Zero(), 1.0f, 0.4f, 600, 250));  // 300,000 triangles
@@ -99,6 +172,12 @@ TEST(SubpixelCull, FineMeshRendersTheSameBytesWithAndWithout) {
     auto whole = r->Render(**prepared, camera, s);
     ASSERT_TRUE(culled.ok() && whole.ok());
     EXPECT_GT(culled->culled_triangles, scene.meshes[0].triangles.size() / 4) << "opacity " << opacity;
+    // The opaque draw also drops triangles of the torus's hidden far side (7% of all here).
+    if (opacity == 1.0f) {
+      opaque_culled = culled->culled_triangles;
+    } else {
+      EXPECT_GT(opaque_culled, culled->culled_triangles + scene.meshes[0].triangles.size() / 20);
+    }
     EXPECT_EQ(whole->culled_triangles, 0u);
     EXPECT_EQ(culled->image.rgba, whole->image.rgba) << "opacity " << opacity;
     EXPECT_EQ(culled->depth, whole->depth) << "opacity " << opacity;
