@@ -69,7 +69,7 @@ struct Renderer::Impl {
   std::array<GLuint, 2> glyph_prog{};                // box plots (parts placed from the params)
   std::array<GLuint, 2> rigid_prog{};                // arrows, vorticity glyphs: scaled unit shapes
   std::array<GLuint, 2> hatch_prog{};                // strain ellipsoids (rigid + compression rings)
-  std::array<GLuint, 2> impostor_prog{};             // ray-cast arrows (kImpostorUnit)
+  std::array<std::array<GLuint, 2>, 2> impostor_prog{};  // ray-cast arrows [interpolated depth][oit]
   std::array<GLuint, 2> line_prog{};
   GLuint bg_prog = 0, composite_prog = 0, edge_prog = 0;
   GLuint empty_vao = 0;
@@ -91,7 +91,7 @@ struct Renderer::Impl {
     }
     for (size_t oit = 0; oit < 2; ++oit) {
       for (GLuint p : {mesh_prog[0][oit], mesh_prog[1][oit], glyph_prog[oit], rigid_prog[oit], hatch_prog[oit],
-                       impostor_prog[oit], line_prog[oit]}) {
+                       impostor_prog[0][oit], impostor_prog[1][oit], line_prog[oit]}) {
         glDeleteProgram(p);
       }
     }
@@ -128,10 +128,13 @@ struct Renderer::Impl {
     ASSIGN_OR_RETURN(hatch_prog[o], glyph("glyph (hatched)", 1, 1));
     const std::string arrow = absl::StrFormat("#define ARROW_SHAFT %.9g\n#define ARROW_HEAD %.9g\n#define ARROW_NECK %.9g\n",
                                               kArrowShaftRadius, kArrowHeadRadius, kArrowNeck);
-    ASSIGN_OR_RETURN(impostor_prog[o],
-                     LinkProgram(absl::StrCat("arrow impostor", pass),
-                                 source(arrow + shaders::kGlyphInstance + shaders::kImpostorVertex, 0, 1, 0, false),
-                                 "", source(arrow + shaders::kImpostorFragment, 0, 1, 0, true)));
+    for (int interpolated = 0; interpolated < 2; ++interpolated) {
+      const std::string defines = arrow + absl::StrFormat("#define INTERPOLATED_DEPTH %d\n", interpolated);
+      ASSIGN_OR_RETURN(impostor_prog[static_cast<size_t>(interpolated)][o],
+                       LinkProgram(absl::StrCat("arrow impostor", interpolated ? " (interpolated depth" : " (ray-cast depth", pass, ")"),
+                                   source(defines + shaders::kGlyphInstance + shaders::kImpostorVertex, 0, 1, 0, false),
+                                   "", source(defines + shaders::kImpostorFragment, 0, 1, 0, true)));
+    }
     ASSIGN_OR_RETURN(line_prog[o], LinkProgram(absl::StrCat("lit line", pass), source(shaders::kLineVertex, 0, 0, 0, false),
                                                std::string(shaders::kVersion) + shaders::kLineGeometry,
                                                source(shaders::kLineFragment, 0, 0, 0, true)));
@@ -270,7 +273,9 @@ struct Renderer::Impl {
     glVertexArrayElementBuffer(m.vao, m.ibo);
   }
 
-  std::vector<bool> impostors;  // per glyph set, this frame: drawn as ray-cast arrows
+  // Per glyph set, this frame: drawn as mesh arrows, or as ray-cast arrows with which depth.
+  enum class ImpostorDepth : uint8_t { kNone, kRayCast, kInterpolated };
+  std::vector<ImpostorDepth> impostors;
 
   // Draws the opaque (transparent_pass = false) or transparent items. `vertex_lit` holds the
   // shading-rate choice per mesh.
@@ -311,12 +316,12 @@ struct Renderer::Impl {
     }
     if (!scene.glyphs.empty()) {
       const size_t b = transparent_pass ? 1 : 0;
-      for (const GLuint prog : {rigid_prog[oit], glyph_prog[oit], hatch_prog[oit], impostor_prog[oit]}) {
+      for (const GLuint prog : {rigid_prog[oit], glyph_prog[oit], hatch_prog[oit], impostor_prog[0][oit], impostor_prog[1][oit]}) {
         bool used = false;
         for (size_t i = 0; i < scene.glyphs.size(); ++i) {
           const GlyphDraw& g = scene.glyphs[i];
-          const bool impostor = impostors[i];
-          const GLuint wanted = impostor                                ? impostor_prog[oit]
+          const bool impostor = impostors[i] != ImpostorDepth::kNone;
+          const GLuint wanted = impostor ? impostor_prog[impostors[i] == ImpostorDepth::kInterpolated ? 1 : 0][oit]
                                 : g.kind == GlyphKind::kStrainEllipsoid ? hatch_prog[oit]
                                 : g.kind == GlyphKind::kBoxPlot       ? glyph_prog[oit]
                                                                       : rigid_prog[oit];
@@ -467,8 +472,13 @@ absl::StatusOr<Frame> Renderer::Render(const PreparedScene& base, const Camera& 
     const bool can = g.impostor_vao[0] != 0 || g.impostor_vao[1] != 0;
     const bool dense = static_cast<size_t>(g.count[0]) + static_cast<size_t>(g.count[1]) >= kLowDetailInstances;
     const double length_px = g.mean_length * PixelsPerUnit(g.lo, g.hi, view, proj, h);
-    im.impostors.push_back(can && (s.glyph_impostors == Impostors::kAlways ||
-                                   (s.glyph_impostors == Impostors::kAuto && dense && length_px <= kImpostorMaxPixels)));
+    // Dense sets of short arrows take the interpolated depth (off by at most a head radius, a pixel
+    // or two there) and with it the early depth test; others keep the exact ray-cast depth.
+    const bool short_dense = dense && length_px <= kImpostorMaxPixels;
+    const bool interpolated = short_dense && !s.exact_impostor_depth;
+    const bool use = can && (s.glyph_impostors == Impostors::kAlways || (s.glyph_impostors == Impostors::kAuto && short_dense));
+    using Depth = Impl::ImpostorDepth;
+    im.impostors.push_back(!use ? Depth::kNone : interpolated ? Depth::kInterpolated : Depth::kRayCast);
   }
   im.DrawItems(scene, false, view, proj, cam, range, s, vertex_lit);
   if (samples > 1) {

@@ -276,11 +276,32 @@ void main() {
   v_ax2 = vr[2] / s.z;
   v_color = i_color;
   gl_Position = u_proj * vec4(p, 1.0);
+#if INTERPOLATED_DEPTH
+  // The depth the rasterizer interpolates (the fragment stage writes none, so the depth test runs
+  // before it): at each corner, that of the axis, moved towards the eye by the shaft radius, where
+  // the corner projects onto the axis on screen (window depth is affine along a line's image),
+  // clamped to the base..apex span. Seen end-on (the axis projects shorter than the head is wide)
+  // it blends to the nearer end's depth.
+  vec3 fb = base + (u_ortho != 0 ? vec3(0.0, 0.0, 1.0) : normalize(-base)) * shaft;
+  vec3 apex = base + axis;
+  vec3 fa = apex + (u_ortho != 0 ? vec3(0.0, 0.0, 1.0) : normalize(-apex)) * shaft;
+  vec4 cb = u_proj * vec4(fb, 1.0), ca = u_proj * vec4(fa, 1.0);
+  vec2 sb = cb.xy / cb.w, sd = ca.xy / ca.w - sb;
+  float zb = cb.z / cb.w, za = ca.z / ca.w;
+  float dd = dot(sd, sd);
+  float along = dd > 0.0 ? clamp(dot(gl_Position.xy / gl_Position.w - sb, sd) / dd, 0.0, 1.0) : 0.5;
+  float z = mix(min(zb, za), mix(zb, za, along), clamp(lap / (2.0 * radius), 0.0, 1.0));
+  gl_Position.z = z * gl_Position.w;
+#endif
 }
 )";
 
 // Fragment stage: the eye ray in unit-arrow coordinates (an affine map keeps the ray parameter),
 // nearest hit of shaft, cone, base disc and head annulus; normal back through the transpose.
+// INTERPOLATED_DEPTH 0 writes the hit's depth (exact intersections, but llvmpipe 22.3 then tests
+// depth after the shader: every covered pixel pays the ray cast); 1 leaves the vertex stage's
+// approximation (the axis depth less the shaft radius: off by at most the head radius), so that
+// hidden pixels of dense, front-to-back drawn sets are rejected before the shader.
 inline constexpr const char* kImpostorFragment = R"(
 // The hit is never nearer than the quad (in front of the glyph): a GPU may test depth early
 // (llvmpipe 22.3 does not: writing depth makes it test after the shader).
@@ -337,7 +358,9 @@ void main() {
   vec3 normal = normalize(v_ax0 * n.x + v_ax1 * n.y + v_ax2 * n.z);
   float zn = u_ortho != 0 ? u_depth_coeffs.x * hit.z + u_depth_coeffs.y
                           : (u_depth_coeffs.x * hit.z + u_depth_coeffs.y) / -hit.z;
+#if !INTERPOLATED_DEPTH
   gl_FragDepth = 0.5 * zn + 0.5;
+#endif
   Emit(Shade(v_color.rgb, normal, ViewDir(hit)), v_color.a * u_opacity, hit.z);
 }
 )";

@@ -1,6 +1,7 @@
 // Arrow impostors (RenderSettings::glyph_impostors): ray-cast arrows look like the 10-sided mesh
 // arrows they replace (same silhouette and shading up to the facets), write a depth that matches the
 // mesh's, and kAuto picks them only for dense sets of short arrows.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <string>
@@ -37,7 +38,7 @@ struct Views {
 
 // The scene as mesh arrows (kNever) and as impostors (kAlways), colour and depth, size x size;
 // `closer` < 1 moves the fitted camera in.
-Views RenderBoth(render::Renderer* r, const render::Scene& scene, int size, float closer) {
+Views RenderBoth(render::Renderer* r, const render::Scene& scene, int size, float closer, bool exact_depth = true) {
   auto prepared = r->Prepare(scene);
   EXPECT_TRUE(prepared.ok()) << prepared.status();
   if (!prepared.ok()) return {};
@@ -47,6 +48,7 @@ Views RenderBoth(render::Renderer* r, const render::Scene& scene, int size, floa
   s.width = size;
   s.height = size;
   s.read_depth = true;
+  s.exact_impostor_depth = exact_depth;
   Views v;
   s.glyph_impostors = Impostors::kNever;
   auto a = r->Render(**prepared, camera, s);
@@ -105,6 +107,45 @@ TEST(Impostors, DenseRayCastArrowsHideNothingTheMeshArrowsShow) {
   ASSERT_GT(covered_mesh, 10000u);
   EXPECT_GE(covered_impostor, covered_mesh);
   EXPECT_LE(double(mesh_nearer) / double(covered_mesh), 0.015) << mesh_nearer << " of " << covered_mesh;
+}
+
+// The interpolated depth of dense short arrows (the default there) changes only which arrow shows
+// where two overlap at nearly the same depth: the same pixels are covered (coverage comes from the
+// ray cast), the depth is within an arrow's length of the exact one everywhere and within a head
+// radius almost everywhere (95% here), and the images agree closely (here: identical).
+TEST(Impostors, InterpolatedDepthOfDenseArrowsStaysCloseToTheExactOne) {
+  CLEARFLOW_REQUIRE_RENDERER(r);
+  const render::Scene scene = ArrowFieldScene(28);
+  const Views exact = RenderBoth(r, scene, 256, 1.0f, true);
+  const Views interpolated = RenderBoth(r, scene, 256, 1.0f, false);
+  const auto& a = exact.impostor;
+  const auto& b = interpolated.impostor;
+  ASSERT_FALSE(a.depth.empty() || b.depth.empty());
+  size_t covered = 0, differ = 0;
+  for (size_t i = 0; i < a.depth.size(); ++i) {
+    const bool ca = a.depth[i] < 1, cb = b.depth[i] < 1;
+    differ += ca != cb;
+    covered += ca;
+  }
+  ASSERT_GT(covered, 10000u);
+  EXPECT_EQ(differ, 0u) << "pixels covered by one and not the other";
+  // Eye distance of a window depth under the frame's perspective projection.
+  const float p22 = a.projection(2, 2), p23 = a.projection(2, 3);
+  auto distance = [&](float window) { return p23 / (2.0f * window - 1.0f + p22); };
+  const float h = 2 * 3.14159265f / 28, length = 0.9f * h, head = render::kArrowHeadRadius * 0.9f * h;
+  size_t beyond_head = 0;
+  float worst = 0;
+  for (size_t i = 0; i < a.depth.size(); ++i) {
+    if (a.depth[i] >= 1) continue;
+    const float e = std::abs(distance(b.depth[i]) - distance(a.depth[i]));
+    worst = std::max(worst, e);
+    beyond_head += e > head;
+  }
+  EXPECT_LE(worst, length) << "eye distance, exact vs interpolated";
+  EXPECT_LE(double(beyond_head) / double(covered), 0.08) << beyond_head << " of " << covered << " beyond a head radius";
+  const Comparison c = Compare(b.image, a.image, 24);
+  EXPECT_GE(c.psnr_db, 30.0) << c.ToString();
+  EXPECT_LE(c.bad_ratio, 0.03) << c.ToString();
 }
 
 TEST(Impostors, AutoUsesThemOnlyForDenseSetsOfShortArrows) {
