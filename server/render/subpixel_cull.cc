@@ -13,10 +13,8 @@ namespace {
 constexpr uint32_t kKeep = 0xffffffffu;  // pixel[] marks (a pixel index is below width * height)
 constexpr uint32_t kDrop = 0xfffffffeu;
 // Triangles whose box holds up to (1 + kMaxExtra)^2 centres take part in the hidden test; pixel[]
-// then holds the first centre's index in the low 26 bits (8192 x 8192 at most) and the extra
-// centres per axis in bits 26-27 and 28-29 (never both 3: no clash with the marks).
-constexpr int kMaxExtra = 2;
-constexpr uint32_t kIndexMask = (1u << 26) - 1;
+// then holds the first centre's index and extent[] the extra centres per axis (x | y << 4).
+constexpr int kMaxExtra = 2;  // larger boxes: no more culled on the 1M isosurface
 constexpr uint32_t kNoBound = 0x7f800000u;  // +inf as float bits: no occluder
 constexpr float kBehind = -1e30f;  // window x of a vertex on or behind the eye plane
 // A centre is surely covered when it lies this far (px) inside every edge: llvmpipe snaps vertices
@@ -100,12 +98,14 @@ size_t KeepCoveringTriangles(const Eigen::Matrix4f& view_proj, int width, int he
   pixel.resize(nt);
   if (drop_hidden) {
     scratch.near_depth.resize(nt);
+    scratch.extent.resize(nt);
     scratch.bound.assign(static_cast<size_t>(width) * static_cast<size_t>(height), kNoBound);
   }
   // Raw pointers, so that the outlined parallel loops do not reload them from the vectors.
   float* const near_depth = scratch.near_depth.data();
   uint32_t* const bound = scratch.bound.data();
   uint32_t* const pix = pixel.data();
+  uint8_t* const ext = scratch.extent.data();
   const Eigen::Vector3f* const wv = win.data();
   const std::array<unsigned, 3>* const tris = triangles.data();
   // Classify every triangle: no centre (drop), one centre (its index; an occluder of that pixel
@@ -137,7 +137,8 @@ size_t KeepCoveringTriangles(const Eigen::Matrix4f& view_proj, int width, int he
       continue;
     }
     const uint32_t at = static_cast<uint32_t>(cy) * static_cast<uint32_t>(width) + static_cast<uint32_t>(cx);
-    pix[t] = at | static_cast<uint32_t>(ex) << 26 | static_cast<uint32_t>(ey) << 28;
+    pix[t] = at;
+    ext[t] = static_cast<uint8_t>(ex | ey << 4);
     near_depth[t] = z_near;
     const InsetEdges edges(a, b, c);
     const uint32_t far_bits = std::bit_cast<uint32_t>(z_far);
@@ -164,7 +165,7 @@ size_t KeepCoveringTriangles(const Eigen::Matrix4f& view_proj, int width, int he
       // a kept triangle of the range). A bound of +inf (no occluder) keeps the triangle.
       bool keep = at == kKeep;
       if (!keep && at != kDrop) {  // hidden only if behind the bound at every centre of its box
-        const uint32_t first = at & kIndexMask, ex = at >> 26 & 3, ey = at >> 28 & 3;
+        const uint32_t first = at, ex = ext[t] & 15u, ey = ext[t] >> 4;
         const float z = near_depth[t] - kDepthMargin;
         for (uint32_t j = 0; j <= ey && !keep; ++j) {
           for (uint32_t i = 0; i <= ex && !keep; ++i) {

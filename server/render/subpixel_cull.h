@@ -40,7 +40,8 @@ inline constexpr double kSubpixelCullMaxPixels = 2.0;
 struct CullScratch {
   std::vector<Eigen::Vector3f> window;  // per vertex: x, y (pixel centres on integers), depth in [0, 1]
   std::vector<uint32_t> pixel;          // per triangle: its box of centres, or a keep / drop mark
-  std::vector<float> near_depth;        // per triangle with one centre: its nearest vertex depth
+  std::vector<uint8_t> extent;          // per small triangle: extra centres of its box, x | y << 4
+  std::vector<float> near_depth;        // per small triangle: its nearest vertex depth
   std::vector<uint32_t> bound;          // per pixel: occluder depth bound (float bits), opaque only
 };
 
