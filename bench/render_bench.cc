@@ -21,7 +21,9 @@
 
 #include "server/render/primitives.h"
 #include "server/render/heap_policy.h"
+#include "server/render/mesh_order.h"
 #include "server/render/renderer.h"
+#include "server/render/subpixel_cull.h"
 
 namespace {
 
@@ -307,6 +309,37 @@ int main(int argc, char** argv) {
   if (which == "all" || which == "glyphs") rc |= RunFrames(r, "4a 100k arrow glyphs (instanced)", Glyphs(), frames, 1.2f, "glyphs");
   if (which == "one") rc |= RunFrames(r, "1 arrow (fixed per-frame cost)", Arrows(1), frames, 1.0f, "one");
   if (which == "expanded") rc |= RunFrames(r, "100k arrows as one static mesh", ExpandedArrows(Arrows(100000), 6), frames, 1.2f, "expanded");
+  if (which == "cull") {
+    // The CPU culling pass alone (subpixel_cull.h) on the mesh in its upload (Morton) order, under
+    // the first frame's camera: its cost per frame, coverage-only and with the hidden test.
+    const Scene scene = Mesh(1.0f);
+    const auto& mesh = scene.meshes[0];
+    const clearflow::render::LocalityOrder order = clearflow::render::OrderForLocality(mesh.positions, mesh.triangles);
+    std::vector<Vec3f> positions(mesh.positions.size());
+    for (size_t i = 0; i < positions.size(); ++i) positions[i] = mesh.positions[order.old_of_new[i]];
+    auto prepared = r.Prepare(scene);
+    if (!prepared.ok()) return 1;
+    auto frame = r.Render(**prepared, Fit(**prepared, 1.0f), Settings());
+    if (!frame.ok()) return 1;
+    const Eigen::Matrix4f view_proj = frame->projection * frame->view;
+    clearflow::render::CullScratch scratch;
+    std::vector<unsigned> kept;
+    for (const bool hidden : {false, true}) {
+      std::vector<double> times;
+      size_t n = 0;
+      for (int f = 0; f < std::max(frames, 5); ++f) {
+        const auto a = Clock::now();
+        n = clearflow::render::KeepCoveringTriangles(view_proj, g_width, g_height, positions, order.triangles, kept,
+                                                     scratch, hidden);
+        times.push_back(Seconds(a, Clock::now()));
+      }
+      std::sort(times.begin(), times.end());
+      std::printf("cull pass %-22s %zu of %zu triangles kept, median %.2f ms (min %.2f)\n",
+                  hidden ? "(coverage + hidden)" : "(coverage only)", n, order.triangles.size(),
+                  1e3 * times[times.size() / 2], 1e3 * times.front());
+    }
+    return rc;
+  }
   if (which == "all" || which == "mesh") rc |= RunFrames(r, "4b 1M-tri mesh opaque", Mesh(1.0f), frames, 1.0f, "mesh");
   if (which == "all" || which == "oit") rc |= RunFrames(r, "4c 1M-tri mesh opacity 0.5 (WBOIT)", Mesh(0.5f), frames, 1.0f, "mesh_oit");
   if (which == "all" || which == "msaa") {

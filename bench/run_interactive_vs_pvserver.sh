@@ -4,7 +4,7 @@
 # contour filter, as ParaView's Contour runs on pvserver, ~146k triangles) and the anchor's
 # 1.02 M-triangle isosurface (bench_render.py's iso_mesh). Both are exported to raw files,
 # imported into a session (ImportObject) and turned by 1-degree azimuth steps at 1024x768.
-#   BUILD=build-interact CHANGES=200 bench/run_interactive_vs_pvserver.sh
+#   BUILD=build CHANGES=200 REPEATS=2 bench/run_interactive_vs_pvserver.sh
 # Needs python3-vtk9 for the export; the ParaView side needs anchors/vtk/setup.sh (pvpython
 # unpacked under $VTKBENCH_DIR/pvroot, pvserver installed). Without it the recorded anchor
 # figures are printed next to ours.
@@ -14,6 +14,7 @@ BUILD="${BUILD:-$ROOT/build}"
 BENCH="$BUILD/bin/interactive_latency_bench"
 SERVER="$BUILD/bin/clearflow-server"
 CHANGES="${CHANGES:-200}"
+REPEATS="${REPEATS:-1}"
 ANCHOR="$ROOT/../shared/anchors/vtk"
 WORK="${VTKBENCH_DIR:-/tmp/vtkbench}"
 OUT="${OUT:-/tmp/clearflow_interactive_vs_pvserver}"
@@ -49,32 +50,49 @@ dump(mesh, f'{out}/mesh1M.raw')
 PY
 )
 
-echo "== ClearFlow Interact ($(date -u +%FT%TZ), load: $(cut -d' ' -f1-3 /proc/loadavg))"
-rm -f "$OUT/port"
-"$SERVER" --listen 127.0.0.1:0 --port-file "$OUT/port" --session-mb 4096 >"$OUT/server.log" 2>&1 &
-SERVER_PID=$!
-trap 'kill $SERVER_PID 2>/dev/null || true' EXIT
-for _ in $(seq 100); do [[ -s "$OUT/port" ]] && break; sleep 0.1; done
-"$BENCH" --server "127.0.0.1:$(cat "$OUT/port")" --changes "$CHANGES" \
-  --scene "iso128=$OUT/iso128.raw" --scene "mesh1M=$OUT/mesh1M.raw" | tee "$OUT/clearflow.jsonl"
-kill $SERVER_PID; wait $SERVER_PID 2>/dev/null || true
-trap - EXIT
-
 PVPYTHON="$WORK/pvroot/usr/bin/pvpython3.11"
-if [[ -x "$PVPYTHON" ]] && command -v pvserver >/dev/null && command -v xvfb-run >/dev/null; then
-  echo "== ParaView pvserver anchor ($(date -u +%FT%TZ), load: $(cut -d' ' -f1-3 /proc/loadavg))"
-  # The anchor scripts write results/ and images/ next to themselves: run a copy (shared/ is read-only).
-  rm -rf "$OUT/anchor" && cp -r "$ANCHOR" "$OUT/anchor"
-  N="${PV_N:-$CHANGES}" bash "$OUT/anchor/run_pvserver.sh"
-  /usr/bin/python3 - "$OUT/anchor/results/pvserver_pv5.11.json" <<'PY'
+have_pv=0
+if [[ -x "$PVPYTHON" ]] && command -v pvserver >/dev/null && command -v xvfb-run >/dev/null; then have_pv=1; fi
+rm -f "$OUT"/clearflow_r*.jsonl "$OUT"/pvserver_r*.json
+# REPEATS alternates our run and pvserver's (ours, pvserver, ours, ...); ratios are per repeat.
+for r in $(seq "$REPEATS"); do
+  echo "== ClearFlow Interact, repeat $r ($(date -u +%FT%TZ), load: $(cut -d' ' -f1-3 /proc/loadavg))"
+  rm -f "$OUT/port"
+  "$SERVER" --listen 127.0.0.1:0 --port-file "$OUT/port" --session-mb 4096 >"$OUT/server.log" 2>&1 &
+  SERVER_PID=$!
+  trap 'kill $SERVER_PID 2>/dev/null || true' EXIT
+  for _ in $(seq 100); do [[ -s "$OUT/port" ]] && break; sleep 0.1; done
+  "$BENCH" --server "127.0.0.1:$(cat "$OUT/port")" --changes "$CHANGES" \
+    --scene "iso128=$OUT/iso128.raw" --scene "mesh1M=$OUT/mesh1M.raw" | tee "$OUT/clearflow_r$r.jsonl"
+  kill $SERVER_PID; wait $SERVER_PID 2>/dev/null || true
+  trap - EXIT
+  if [[ $have_pv == 1 ]]; then
+    echo "== ParaView pvserver anchor, repeat $r ($(date -u +%FT%TZ), load: $(cut -d' ' -f1-3 /proc/loadavg))"
+    # The anchor scripts write results/ and images/ next to themselves: run a copy (shared/ is read-only).
+    rm -rf "$OUT/anchor" && cp -r "$ANCHOR" "$OUT/anchor"
+    N="${PV_N:-$CHANGES}" bash "$OUT/anchor/run_pvserver.sh"
+    cp "$OUT/anchor/results/pvserver_pv5.11.json" "$OUT/pvserver_r$r.json"
+  fi
+done
+if [[ $have_pv == 1 ]]; then
+  echo "== latency p50 / p99 (ours = parameter change to PNG at the client; pvserver = camera azimuth + Render), per repeat"
+  /usr/bin/python3 - "$OUT" "$REPEATS" <<'PY'
 import json, sys, statistics
-r = json.load(open(sys.argv[1]))
-for name, s in r['scenes'].items():
-    lat = sorted(s['camera_render_latency_all_s'])
-    p99 = lat[min(len(lat) - 1, max(0, -(-99 * len(lat) // 100) - 1))]
-    print(json.dumps(dict(scene=name, triangles=s['triangles'], changes=len(lat),
-                          latency_p50_s=statistics.median(lat), latency_p99_s=p99,
-                          screenshot_p50_s=s['screenshot_latency_median_s'])))
+out, repeats = sys.argv[1], int(sys.argv[2])
+for r in range(1, repeats + 1):
+    ours = {}
+    for line in open(f'{out}/clearflow_r{r}.jsonl'):
+        line = line.strip()
+        if line.startswith('{'):
+            j = json.loads(line); ours[j['scene']] = j
+    pv = json.load(open(f'{out}/pvserver_r{r}.json'))['scenes']
+    for name, s in pv.items():
+        lat = sorted(s['camera_render_latency_all_s'])
+        p50, p99 = statistics.median(lat), lat[min(len(lat) - 1, max(0, -(-99 * len(lat) // 100) - 1))]
+        o = ours[name]
+        print(f"repeat {r} {name:7s} ours {o['latency_p50_s']:.3f} / {o['latency_p99_s']:.3f} s"
+              f"  pvserver {p50:.3f} / {p99:.3f} s  ratio p50 {o['latency_p50_s'] / p50:.2f}x"
+              f"  p99 {o['latency_p99_s'] / p99:.2f}x  (target <= 0.5x)  sustained {o['sustained_fps']:.1f} fps")
 PY
 else
   echo "== ParaView pvserver: not runnable here (needs anchors/vtk/setup.sh); recorded anchor (RESULTS.md row 5):"
