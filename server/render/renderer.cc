@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "common/status/status_macros.h"
@@ -71,6 +72,7 @@ struct Renderer::Impl {
   std::array<GLuint, 2> hatch_prog{};                // strain ellipsoids (rigid + compression rings)
   std::array<std::array<GLuint, 2>, 2> impostor_prog{};  // ray-cast arrows [interpolated depth][oit]
   std::array<GLuint, 2> line_prog{};
+  bool software = false;  // a CPU rasterizer (Mesa llvmpipe / softpipe): no early depth test with depth writes
   GLuint bg_prog = 0, composite_prog = 0, edge_prog = 0;
   GLuint empty_vao = 0;
   std::array<GlyphUnit, kNumGlyphUnits> units{};
@@ -365,6 +367,9 @@ Renderer::~Renderer() = default;
 absl::StatusOr<std::unique_ptr<Renderer>> Renderer::Create() {
   auto impl = std::make_unique<Impl>();
   ASSIGN_OR_RETURN(impl->context, EglContext::Create());
+  const RendererInfo& info = impl->context->info();
+  impl->software = info.platform == "device (software)" || absl::StrContains(info.gl_renderer, "llvmpipe") ||
+                   absl::StrContains(info.gl_renderer, "softpipe");
   RETURN_IF_ERROR(impl->Init());
   return std::unique_ptr<Renderer>(new Renderer(std::move(impl)));
 }
@@ -472,10 +477,11 @@ absl::StatusOr<Frame> Renderer::Render(const PreparedScene& base, const Camera& 
     const bool can = g.impostor_vao[0] != 0 || g.impostor_vao[1] != 0;
     const bool dense = static_cast<size_t>(g.count[0]) + static_cast<size_t>(g.count[1]) >= kLowDetailInstances;
     const double length_px = g.mean_length * PixelsPerUnit(g.lo, g.hi, view, proj, h);
-    // Dense sets of short arrows take the interpolated depth (off by at most a head radius, a pixel
-    // or two there) and with it the early depth test; others keep the exact ray-cast depth.
+    // On a software rasterizer, dense sets of short arrows take the interpolated depth and with it
+    // the early depth test (renderer.h); others, and every set on a GPU (which tests depth early
+    // whatever the shader writes, given depth_greater), keep the exact ray-cast depth.
     const bool short_dense = dense && length_px <= kImpostorMaxPixels;
-    const bool interpolated = short_dense && !s.exact_impostor_depth;
+    const bool interpolated = short_dense && !s.exact_impostor_depth && im.software;
     const bool use = can && (s.glyph_impostors == Impostors::kAlways || (s.glyph_impostors == Impostors::kAuto && short_dense));
     using Depth = Impl::ImpostorDepth;
     im.impostors.push_back(!use ? Depth::kNone : interpolated ? Depth::kInterpolated : Depth::kRayCast);

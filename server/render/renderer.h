@@ -49,10 +49,11 @@ struct RenderSettings {
   // mean arrow is <= kImpostorMaxPixels long on screen, always or never.
   enum class Impostors { kAuto, kAlways, kNever };
   Impostors glyph_impostors = Impostors::kAuto;
-  // Impostors of dense sets of short arrows (the kAuto ones) take the depth the rasterizer
-  // interpolates over the quad (the axis depth less the shaft radius: off by at most a head radius),
-  // so that a software rasterizer can reject hidden pixels before the ray cast (~1.5x faster
-  // frames there); true ray-casts their exact depth too (exact intersections between arrows).
+  // On a software rasterizer, impostors of dense sets of short arrows (the kAuto ones) take the
+  // depth the rasterizer interpolates over the quad (the axis depth less the shaft radius: within an
+  // arrow's length of the exact one, within a head radius at ~95% of the pixels), so that it can
+  // reject hidden pixels before the ray cast (~1.5x faster frames there); true ray-casts their
+  // exact depth too (exact intersections between arrows). GPUs always get the exact depth.
   bool exact_impostor_depth = false;
   // Skip the triangles of large meshes that cover no pixel centre (subpixel_cull.h): the same
   // image, cheaper on a software rasterizer. Off only to measure it; not with MSAA.

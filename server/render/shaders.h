@@ -300,8 +300,9 @@ void main() {
 // nearest hit of shaft, cone, base disc and head annulus; normal back through the transpose.
 // INTERPOLATED_DEPTH 0 writes the hit's depth (exact intersections, but llvmpipe 22.3 then tests
 // depth after the shader: every covered pixel pays the ray cast); 1 leaves the vertex stage's
-// approximation (the axis depth less the shaft radius: off by at most the head radius), so that
-// hidden pixels of dense, front-to-back drawn sets are rejected before the shader.
+// approximation (the axis depth less the shaft radius; up to an arrow's length off where an arrow
+// is seen end-on), so that hidden pixels of dense, front-to-back drawn sets are rejected before
+// the shader.
 inline constexpr const char* kImpostorFragment = R"(
 // The hit is never nearer than the quad (in front of the glyph): a GPU may test depth early
 // (llvmpipe 22.3 does not: writing depth makes it test after the shader).
