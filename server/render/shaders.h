@@ -304,9 +304,11 @@ void main() {
 // is seen end-on), so that hidden pixels of dense, front-to-back drawn sets are rejected before
 // the shader.
 inline constexpr const char* kImpostorFragment = R"(
+#if !INTERPOLATED_DEPTH
 // The hit is never nearer than the quad (in front of the glyph): a GPU may test depth early
 // (llvmpipe 22.3 does not: writing depth makes it test after the shader).
-// layout(depth_greater) out float gl_FragDepth;
+layout(depth_greater) out float gl_FragDepth;
+#endif
 flat in vec3 v_base;
 flat in vec3 v_ax0, v_ax1, v_ax2;
 flat in vec4 v_color;
