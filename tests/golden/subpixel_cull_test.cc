@@ -184,5 +184,37 @@ TEST(SubpixelCull, FineMeshRendersTheSameBytesWithAndWithout) {
   }
 }
 
+// A fine sphere inside a larger one: the whole inner sphere is hidden, so the opaque draw drops most
+// of its triangles, and the image and depth stay the same bytes.
+TEST(SubpixelCull, HiddenInnerSphereRendersTheSameBytes) {
+  CLEARFLOW_REQUIRE_RENDERER(r);
+  render::TriangleMesh outer = render::MakeSphere(Vec3f::Zero(), 1.0f, 300, 600);
+  const render::TriangleMesh inner = render::MakeSphere(Vec3f(0.1f, 0, 0), 0.6f, 300, 600);
+  const unsigned offset = static_cast<unsigned>(outer.positions.size());
+  for (size_t i = 0; i < inner.positions.size(); ++i) {
+    outer.positions.push_back(inner.positions[i]);
+    outer.normals.push_back(inner.normals[i]);
+  }
+  const size_t outer_triangles = outer.triangles.size();
+  for (const auto& t : inner.triangles) outer.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  render::Scene scene;
+  scene.meshes.push_back(std::move(outer));
+  auto prepared = r->Prepare(scene);
+  ASSERT_TRUE(prepared.ok()) << prepared.status();
+  const render::Camera camera = FitCamera(scene, 1, 30, 35);
+  render::RenderSettings s;
+  s.width = 320;
+  s.height = 240;
+  s.read_depth = true;
+  auto culled = r->Render(**prepared, camera, s);
+  s.subpixel_culling = false;
+  auto whole = r->Render(**prepared, camera, s);
+  ASSERT_TRUE(culled.ok() && whole.ok());
+  // More than the outer sphere's far half plus most of the inner sphere.
+  EXPECT_GT(culled->culled_triangles, outer_triangles / 2 + (scene.meshes[0].triangles.size() - outer_triangles) * 3 / 4);
+  EXPECT_EQ(culled->image.rgba, whole->image.rgba);
+  EXPECT_EQ(culled->depth, whole->depth);
+}
+
 }  // namespace
 }  // namespace clearflow::golden
