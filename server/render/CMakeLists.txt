@@ -6,5 +6,5 @@ target_include_directories(clearflow_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(clearflow_render
     PUBLIC Eigen3::Eigen absl::status absl::statusor Threads::Threads
     PRIVATE clearflow::warnings clearflow::status absl::strings absl::str_format
-            OpenGL::OpenGL OpenGL::EGL PNG::PNG ZLIB::ZLIB OpenMP::OpenMP_CXX)
+            OpenGL::OpenGL OpenGL::EGL PNG::PNG ZLIB::ZLIB)
 add_library(clearflow::render ALIAS clearflow_render)

@@ -1,7 +1,6 @@
 // libpng classic write API into a std::vector (level and filter control), simplified API for reads.
 // Large frames with the SUB filter are deflated in parallel bands (see ParallelIdat) and handed to
 // libpng as one IDAT chunk.
-#include <omp.h>
 #include <png.h>
 #include <zlib.h>
 
@@ -11,6 +10,7 @@
 
 #include "absl/strings/str_format.h"
 #include "server/render/image.h"
+#include "server/render/run_parts.h"
 
 namespace clearflow::render {
 namespace {
@@ -35,9 +35,8 @@ bool ParallelIdat(const Image& image, int channels, int level, int parts, std::v
   const size_t row_bytes = 1 + w * static_cast<size_t>(channels);
   std::vector<std::vector<std::uint8_t>> bands(static_cast<size_t>(parts));
   std::vector<uLong> adlers(static_cast<size_t>(parts)), lengths(static_cast<size_t>(parts));
-  bool ok = true;
-#pragma omp parallel for num_threads(parts) schedule(static, 1) reduction(&& : ok)
-  for (int part = 0; part < parts; ++part) {
+  std::vector<char> part_ok(static_cast<size_t>(parts), 1);
+  RunParts(parts, [&](int part) {
     const size_t r0 = h * static_cast<size_t>(part) / static_cast<size_t>(parts);
     const size_t r1 = h * static_cast<size_t>(part + 1) / static_cast<size_t>(parts);
     std::vector<std::uint8_t> filtered((r1 - r0) * row_bytes);
@@ -56,8 +55,8 @@ bool ParallelIdat(const Image& image, int channels, int level, int parts, std::v
     }
     z_stream z{};
     if (deflateInit2(&z, level, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK) {
-      ok = false;
-      continue;
+      part_ok[static_cast<size_t>(part)] = 0;
+      return;
     }
     std::vector<std::uint8_t>& band = bands[static_cast<size_t>(part)];
     band.resize(deflateBound(&z, static_cast<uLong>(filtered.size())) + 16);
@@ -67,13 +66,13 @@ bool ParallelIdat(const Image& image, int channels, int level, int parts, std::v
     z.avail_out = static_cast<uInt>(band.size());
     const int flush = part + 1 == parts ? Z_FINISH : Z_SYNC_FLUSH;
     const int rc = deflate(&z, flush);
-    ok = (flush == Z_FINISH ? rc == Z_STREAM_END : rc == Z_OK) && z.avail_in == 0;
+    part_ok[static_cast<size_t>(part)] = (flush == Z_FINISH ? rc == Z_STREAM_END : rc == Z_OK) && z.avail_in == 0;
     band.resize(band.size() - z.avail_out);
     deflateEnd(&z);
     adlers[static_cast<size_t>(part)] = adler32(adler32(0, nullptr, 0), filtered.data(), static_cast<uInt>(filtered.size()));
     lengths[static_cast<size_t>(part)] = static_cast<uLong>(filtered.size());
-  }
-  if (!ok) return false;
+  });
+  if (std::find(part_ok.begin(), part_ok.end(), 0) != part_ok.end()) return false;
   uLong adler = adlers[0];
   for (size_t i = 1; i < adlers.size(); ++i) adler = adler32_combine(adler, adlers[i], static_cast<z_off_t>(lengths[i]));
   out.clear();
@@ -118,10 +117,9 @@ absl::StatusOr<std::vector<std::uint8_t>> EncodePng(const Image& image, const Pn
                options.keep_alpha ? PNG_COLOR_TYPE_RGBA : PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
-  const int parts = std::min(omp_get_max_threads(), 4);
+  const int parts = PartsFor(static_cast<size_t>(image.width) * static_cast<size_t>(image.height), kParallelMinPixels, 4);
   std::vector<std::uint8_t> idat;
   if (options.filter == PNG_FILTER_SUB && parts > 1 &&
-      static_cast<size_t>(image.width) * static_cast<size_t>(image.height) >= kParallelMinPixels &&
       ParallelIdat(image, options.keep_alpha ? 4 : 3, options.compression_level, parts, idat)) {
     png_write_chunk(png, reinterpret_cast<png_const_bytep>("IDAT"), idat.data(), idat.size());
     png_write_chunk(png, reinterpret_cast<png_const_bytep>("IEND"), nullptr, 0);

@@ -1,11 +1,12 @@
 #include "server/render/subpixel_cull.h"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <atomic>
 #include <bit>
 #include <cmath>
+#include <utility>
+
+#include "server/render/run_parts.h"
 
 namespace clearflow::render {
 namespace {
@@ -73,127 +74,134 @@ size_t KeepCoveringTriangles(const Eigen::Matrix4f& view_proj, int width, int he
                              const std::vector<Vec3f>& positions,
                              const std::vector<std::array<unsigned, 3>>& triangles, std::vector<unsigned>& kept,
                              CullScratch& scratch, bool drop_hidden, int threads) {
-  if (threads <= 0) threads = omp_get_max_threads();
+  constexpr size_t kMinParallel = 65536;  // fewer items: one thread
+  auto parts_for = [threads](size_t n) { return threads > 0 ? (n >= kMinParallel ? threads : 1) : PartsFor(n, kMinParallel); };
+  // The part-th of `parts` contiguous slices of [0, n).
+  auto slice = [](size_t n, int part, int parts) {
+    return std::pair{n * static_cast<size_t>(part) / static_cast<size_t>(parts),
+                     n * static_cast<size_t>(part + 1) / static_cast<size_t>(parts)};
+  };
+
   // Window coordinates shifted by -0.5, so that pixel centres sit on integers, and window depth.
   const size_t nv = positions.size();
   std::vector<Eigen::Vector3f>& win = scratch.window;
   win.resize(nv);
   const float hw = 0.5f * static_cast<float>(width), hh = 0.5f * static_cast<float>(height);
   const Eigen::Vector4f rx = view_proj.row(0), ry = view_proj.row(1), rz = view_proj.row(2), rw = view_proj.row(3);
-#pragma omp parallel for schedule(static) num_threads(threads) if (nv >= 65536)
-  for (size_t i = 0; i < nv; ++i) {
-    const Vec3f& p = positions[i];
-    const float w = rw[0] * p.x() + rw[1] * p.y() + rw[2] * p.z() + rw[3];
-    const float inv = w > 0.0f ? 1.0f / w : 0.0f;
-    const float x = ((rx[0] * p.x() + rx[1] * p.y() + rx[2] * p.z() + rx[3]) * inv + 1.0f) * hw - 0.5f;
-    const float y = ((ry[0] * p.x() + ry[1] * p.y() + ry[2] * p.z() + ry[3]) * inv + 1.0f) * hh - 0.5f;
-    const float z = ((rz[0] * p.x() + rz[1] * p.y() + rz[2] * p.z() + rz[3]) * inv + 1.0f) * 0.5f;
-    win[i] = w > 0.0f && std::isfinite(x) && std::isfinite(y) && std::isfinite(z) ? Eigen::Vector3f(x, y, z)
-                                                                                   : Eigen::Vector3f(kBehind, 0, 0);
-  }
+  const int vertex_parts = parts_for(nv);
+  RunParts(vertex_parts, [&](int part) {
+    const auto [begin, end] = slice(nv, part, vertex_parts);
+    for (size_t i = begin; i < end; ++i) {
+      const Vec3f& p = positions[i];
+      const float w = rw[0] * p.x() + rw[1] * p.y() + rw[2] * p.z() + rw[3];
+      const float inv = w > 0.0f ? 1.0f / w : 0.0f;
+      const float x = ((rx[0] * p.x() + rx[1] * p.y() + rx[2] * p.z() + rx[3]) * inv + 1.0f) * hw - 0.5f;
+      const float y = ((ry[0] * p.x() + ry[1] * p.y() + ry[2] * p.z() + ry[3]) * inv + 1.0f) * hh - 0.5f;
+      const float z = ((rz[0] * p.x() + rz[1] * p.y() + rz[2] * p.z() + rz[3]) * inv + 1.0f) * 0.5f;
+      win[i] = w > 0.0f && std::isfinite(x) && std::isfinite(y) && std::isfinite(z) ? Eigen::Vector3f(x, y, z)
+                                                                                     : Eigen::Vector3f(kBehind, 0, 0);
+    }
+  });
   constexpr float kSlack = 1.0f / 64;
   const float max_x = static_cast<float>(width - 1), max_y = static_cast<float>(height - 1);
   const size_t nt = triangles.size();
-  std::vector<uint32_t>& pixel = scratch.pixel;
-  pixel.resize(nt);
+  scratch.pixel.resize(nt);
   if (drop_hidden) {
     scratch.near_depth.resize(nt);
     scratch.extent.resize(nt);
     scratch.bound.assign(static_cast<size_t>(width) * static_cast<size_t>(height), kNoBound);
   }
-  // Raw pointers, so that the outlined parallel loops do not reload them from the vectors.
   float* const near_depth = scratch.near_depth.data();
   uint32_t* const bound = scratch.bound.data();
-  uint32_t* const pix = pixel.data();
+  uint32_t* const pix = scratch.pixel.data();
   uint8_t* const ext = scratch.extent.data();
   const Eigen::Vector3f* const wv = win.data();
   const std::array<unsigned, 3>* const tris = triangles.data();
-  // Classify every triangle: no centre (drop), one centre (its index; an occluder of that pixel
-  // if it surely covers it), or keep.
-#pragma omp parallel for schedule(static) num_threads(threads) if (nt >= 65536)
-  for (size_t t = 0; t < nt; ++t) {
-    const std::array<unsigned, 3> tri = tris[t];
-    const Eigen::Vector3f a = wv[tri[0]], b = wv[tri[1]], c = wv[tri[2]];
-    if (a.x() < -1e29f || b.x() < -1e29f || c.x() < -1e29f) {
-      pix[t] = kKeep;
-      continue;
-    }
-    const float lo_x = std::max(std::min(std::min(a.x(), b.x()), c.x()) - kSlack, 0.0f);
-    const float hi_x = std::min(std::max(std::max(a.x(), b.x()), c.x()) + kSlack, max_x);
-    const float lo_y = std::max(std::min(std::min(a.y(), b.y()), c.y()) - kSlack, 0.0f);
-    const float hi_y = std::min(std::max(std::max(a.y(), b.y()), c.y()) + kSlack, max_y);
-    // Some integer in [lo, hi] on both axes? lo >= 0 here, so truncation is floor; hi < lo (also
-    // when hi < 0) leaves none.
-    const int cx = CeilNonNegative(lo_x), cy = CeilNonNegative(lo_y);
-    const bool covers = hi_x >= lo_x && hi_y >= lo_y && static_cast<int>(hi_x) >= cx && static_cast<int>(hi_y) >= cy;
-    if (!covers) {
-      pix[t] = kDrop;
-      continue;
-    }
-    const float z_near = std::min(std::min(a.z(), b.z()), c.z()), z_far = std::max(std::max(a.z(), b.z()), c.z());
-    const int ex = static_cast<int>(hi_x) - cx, ey = static_cast<int>(hi_y) - cy;  // extra centres per axis
-    if (!drop_hidden || ex > kMaxExtra || ey > kMaxExtra || z_near < 0.0f || z_far > 1.0f) {
-      pix[t] = kKeep;
-      continue;
-    }
-    const uint32_t at = static_cast<uint32_t>(cy) * static_cast<uint32_t>(width) + static_cast<uint32_t>(cx);
-    pix[t] = at;
-    ext[t] = static_cast<uint8_t>(ex | ey << 4);
-    near_depth[t] = z_near;
-    const InsetEdges edges(a, b, c);
-    const uint32_t far_bits = std::bit_cast<uint32_t>(z_far);
-    for (int j = 0; j <= ey; ++j) {
-      for (int i = 0; i <= ex; ++i) {
-        if (edges.Inside(static_cast<float>(cx + i), static_cast<float>(cy + j))) {
-          LowerBound(bound[at + static_cast<uint32_t>(j * width + i)], far_bits);
-        }
-      }
-    }
-  }
-  kept.resize(nt * 3);
-  unsigned* const out_idx = kept.data();
-  // Each thread compacts its own contiguous range, then the ranges are moved together in order.
-  std::vector<size_t> counts(static_cast<size_t>(threads) + 1, 0);
-#pragma omp parallel num_threads(threads) if (nt >= 65536)
-  {
-    const size_t team = static_cast<size_t>(omp_get_num_threads()), me = static_cast<size_t>(omp_get_thread_num());
-    const size_t begin = nt * me / team, end = nt * (me + 1) / team;
-    size_t out = begin * 3;
+  // Classify every triangle: no centre (drop), a small box (its first centre and extent; an
+  // occluder of the centres it surely covers), or keep.
+  const int parts = parts_for(nt);
+  RunParts(parts, [&](int part) {
+    const auto [begin, end] = slice(nt, part, parts);
     for (size_t t = begin; t < end; ++t) {
-      const uint32_t at = pix[t];
-      // Written unconditionally, kept by advancing `out` (t * 3 >= out, so this never overwrites
-      // a kept triangle of the range). A bound of +inf (no occluder) keeps the triangle.
-      bool keep = at == kKeep;
-      if (!keep && at != kDrop) {  // hidden only if behind the bound at every centre of its box
-        const uint32_t first = at, ex = ext[t] & 15u, ey = ext[t] >> 4;
-        const float z = near_depth[t] - kDepthMargin;
-        for (uint32_t j = 0; j <= ey && !keep; ++j) {
-          for (uint32_t i = 0; i <= ex && !keep; ++i) {
-            keep = !(z > std::bit_cast<float>(bound[first + j * static_cast<uint32_t>(width) + i]));
+      const std::array<unsigned, 3> tri = tris[t];
+      const Eigen::Vector3f a = wv[tri[0]], b = wv[tri[1]], c = wv[tri[2]];
+      if (a.x() < -1e29f || b.x() < -1e29f || c.x() < -1e29f) {
+        pix[t] = kKeep;
+        continue;
+      }
+      const float lo_x = std::max(std::min(std::min(a.x(), b.x()), c.x()) - kSlack, 0.0f);
+      const float hi_x = std::min(std::max(std::max(a.x(), b.x()), c.x()) + kSlack, max_x);
+      const float lo_y = std::max(std::min(std::min(a.y(), b.y()), c.y()) - kSlack, 0.0f);
+      const float hi_y = std::min(std::max(std::max(a.y(), b.y()), c.y()) + kSlack, max_y);
+      // Some integer in [lo, hi] on both axes? lo >= 0 here, so truncation is floor; hi < lo
+      // (also when hi < 0) leaves none.
+      const int cx = CeilNonNegative(lo_x), cy = CeilNonNegative(lo_y);
+      const bool covers = hi_x >= lo_x && hi_y >= lo_y && static_cast<int>(hi_x) >= cx && static_cast<int>(hi_y) >= cy;
+      if (!covers) {
+        pix[t] = kDrop;
+        continue;
+      }
+      const float z_near = std::min(std::min(a.z(), b.z()), c.z()), z_far = std::max(std::max(a.z(), b.z()), c.z());
+      const int ex = static_cast<int>(hi_x) - cx, ey = static_cast<int>(hi_y) - cy;  // extra centres per axis
+      if (!drop_hidden || ex > kMaxExtra || ey > kMaxExtra || z_near < 0.0f || z_far > 1.0f) {
+        pix[t] = kKeep;
+        continue;
+      }
+      const uint32_t at = static_cast<uint32_t>(cy) * static_cast<uint32_t>(width) + static_cast<uint32_t>(cx);
+      pix[t] = at;
+      ext[t] = static_cast<uint8_t>(ex | ey << 4);
+      near_depth[t] = z_near;
+      const InsetEdges edges(a, b, c);
+      const uint32_t far_bits = std::bit_cast<uint32_t>(z_far);
+      for (int j = 0; j <= ey; ++j) {
+        for (int i = 0; i <= ex; ++i) {
+          if (edges.Inside(static_cast<float>(cx + i), static_cast<float>(cy + j))) {
+            LowerBound(bound[at + static_cast<uint32_t>(j * width + i)], far_bits);
           }
         }
       }
+    }
+  });
+  kept.resize(nt * 3);
+  unsigned* const out_idx = kept.data();
+  // Each part compacts its own contiguous range, then the ranges are moved together in order.
+  std::vector<size_t> counts(static_cast<size_t>(parts), 0);
+  RunParts(parts, [&](int part) {
+    const auto [begin, end] = slice(nt, part, parts);
+    size_t out = begin * 3;
+    for (size_t t = begin; t < end; ++t) {
+      const uint32_t at = pix[t];
+      bool keep = at == kKeep;
+      if (!keep && at != kDrop) {  // hidden only if behind the bound at every centre of its box
+        const uint32_t ex = ext[t] & 15u, ey = ext[t] >> 4;
+        const float z = near_depth[t] - kDepthMargin;
+        for (uint32_t j = 0; j <= ey && !keep; ++j) {
+          for (uint32_t i = 0; i <= ex && !keep; ++i) {
+            // A bound of +inf (no occluder) keeps the triangle.
+            keep = !(z > std::bit_cast<float>(bound[at + j * static_cast<uint32_t>(width) + i]));
+          }
+        }
+      }
+      // Written unconditionally, kept by advancing `out` (t * 3 >= out, so this never overwrites
+      // a kept triangle of the range).
       const std::array<unsigned, 3> tri = tris[t];
       out_idx[out] = tri[0];
       out_idx[out + 1] = tri[1];
       out_idx[out + 2] = tri[2];
       out += keep ? 3 : 0;
     }
-    counts[me + 1] = out - begin * 3;
-#pragma omp barrier
-#pragma omp single
-    {
-      size_t at = counts[1];
-      for (size_t k = 1; k < team; ++k) {
-        const size_t from = nt * k / team * 3;
-        std::copy(kept.begin() + static_cast<std::ptrdiff_t>(from),
-                  kept.begin() + static_cast<std::ptrdiff_t>(from + counts[k + 1]),
-                  kept.begin() + static_cast<std::ptrdiff_t>(at));
-        at += counts[k + 1];
-      }
-      kept.resize(at);
+    counts[static_cast<size_t>(part)] = out - begin * 3;
+  });
+  size_t at = counts[0];
+  for (int part = 1; part < parts; ++part) {
+    const size_t from = slice(nt, part, parts).first * 3, n = counts[static_cast<size_t>(part)];
+    if (from != at) {  // (at < from: a forward copy within the vector is safe)
+      std::copy(kept.begin() + static_cast<std::ptrdiff_t>(from), kept.begin() + static_cast<std::ptrdiff_t>(from + n),
+                kept.begin() + static_cast<std::ptrdiff_t>(at));
     }
+    at += n;
   }
+  kept.resize(at);
   return kept.size() / 3;
 }
 

@@ -51,7 +51,7 @@ struct CullScratch {
 // inside the viewport, and, if `drop_hidden` (an opaque draw with depth test GL_LESS or GL_LEQUAL
 // and depth writes), those hidden behind the mesh's own triangles as described above. A triangle
 // with a vertex on or behind the eye plane, or beyond the far plane, is kept. Runs on `threads`
-// threads (0 = OpenMP's default). Returns the number kept.
+// threads (0 = one per hardware thread, up to 8; run_parts.h). Returns the number kept.
 size_t KeepCoveringTriangles(const Eigen::Matrix4f& view_proj, int width, int height,
                              const std::vector<Vec3f>& positions,
                              const std::vector<std::array<unsigned, 3>>& triangles, std::vector<unsigned>& kept,
