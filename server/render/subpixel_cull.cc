@@ -1,6 +1,7 @@
 #include "server/render/subpixel_cull.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <bit>
 #include <cmath>
@@ -34,30 +35,24 @@ inline int CeilNonNegative(float v) {
 // The edge functions of a triangle, oriented to be positive inside and offset by kInsideMargin
 // times the edge's length: all three positive at a point = the point lies that far inside.
 struct InsetEdges {
-  float ax, ay, bx, by, cx, cy;  // per edge: value = ax * x + bx * y + cx
-  bool valid;
+  std::array<Eigen::Vector3f, 3> edge;  // (A, B, C): the function at (x, y) is A x + B y + C
+  bool valid;                           // false for a triangle without area
 
   InsetEdges(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c) {
     const float area = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
     valid = area != 0.0f;
     const float s = area > 0.0f ? 1.0f : -1.0f;
-    // Edge u -> v: s * ((v - u) x (q - u)) - margin * |v - u|, as A x + B y + C.
-    auto set = [&](const Eigen::Vector3f& u, const Eigen::Vector3f& v, float& A, float& B, float& C) {
+    // Edge u -> v: s * ((v - u) x (q - u)) - margin * |v - u|.
+    auto line = [s](const Eigen::Vector3f& u, const Eigen::Vector3f& v) {
       const float dx = v.x() - u.x(), dy = v.y() - u.y();
-      A = -s * dy;
-      B = s * dx;
-      C = s * (dy * u.x() - dx * u.y()) - kInsideMargin * std::sqrt(dx * dx + dy * dy);
+      return Eigen::Vector3f(-s * dy, s * dx, s * (dy * u.x() - dx * u.y()) - kInsideMargin * std::sqrt(dx * dx + dy * dy));
     };
-    set(a, b, ax, bx, cx);
-    set(b, c, ay, by, cy);
-    float A, B, C;
-    set(c, a, A, B, C);
-    e2 = Eigen::Vector3f(A, B, C);
+    edge = {line(a, b), line(b, c), line(c, a)};
   }
   bool Inside(float x, float y) const {  // one branch-free test
-    return valid & (ax * x + bx * y + cx > 0.0f) & (ay * x + by * y + cy > 0.0f) & (e2.x() * x + e2.y() * y + e2.z() > 0.0f);
+    auto at = [x, y](const Eigen::Vector3f& e) { return e.x() * x + e.y() * y + e.z() > 0.0f; };
+    return valid & at(edge[0]) & at(edge[1]) & at(edge[2]);
   }
-  Eigen::Vector3f e2;
 };
 
 // Lowers `slot` to `value` if that is smaller. Relaxed loads and stores, no read-modify-write: two
