@@ -1,9 +1,11 @@
 // Arrow impostors (RenderSettings::glyph_impostors): ray-cast arrows look like the 10-sided mesh
 // arrows they replace (same silhouette and shading up to the facets), write a depth that matches the
-// mesh's, and kAuto picks them only for dense sets of short arrows.
+// mesh's (or, for dense short arrows on llvmpipe, an interpolated one close to it), and kAuto picks
+// them only for dense sets of short arrows.
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <string>
 
 #include "golden_env.h"
@@ -132,7 +134,8 @@ TEST(Impostors, InterpolatedDepthOfDenseArrowsStaysCloseToTheExactOne) {
   // Eye distance of a window depth under the frame's perspective projection.
   const float p22 = a.projection(2, 2), p23 = a.projection(2, 3);
   auto distance = [&](float window) { return p23 / (2.0f * window - 1.0f + p22); };
-  const float h = 2 * 3.14159265f / 28, length = 0.9f * h, head = render::kArrowHeadRadius * 0.9f * h;
+  const float h = 2 * std::numbers::pi_v<float> / 28,  // ArrowFieldScene(28)'s spacing
+               length = 0.9f * h, head = render::kArrowHeadRadius * 0.9f * h;
   size_t beyond_head = 0;
   float worst = 0;
   for (size_t i = 0; i < a.depth.size(); ++i) {
