@@ -44,6 +44,7 @@ class ProgressFollower {
   void Follow() {
     v1::WatchOperationRequest request;
     request.set_request_id(id_);
+    bool last_try = false;
     while (true) {
       grpc::ClientContext context;
       {
@@ -60,9 +61,12 @@ class ProgressFollower {
       const grpc::Status status = reader->Finish();
       std::unique_lock<std::mutex> lock(mutex_);
       context_ = nullptr;
-      if (done || status.error_code() != grpc::StatusCode::NOT_FOUND || request_done_) break;
-      cv_.wait_for(lock, std::chrono::milliseconds(20), [&] { return request_done_; });
-      if (request_done_) break;
+      if (done || status.error_code() != grpc::StatusCode::NOT_FOUND || last_try) break;
+      // Not registered yet. Once the request has returned, one more watch: a quick operation may
+      // have started and finished between two tries, and the server keeps it findable for a while
+      // after it finished, so that watch still delivers its final update.
+      if (!request_done_) cv_.wait_for(lock, std::chrono::milliseconds(20), [&] { return request_done_; });
+      last_try = request_done_;
     }
     std::lock_guard<std::mutex> lock(mutex_);
     finished_ = true;

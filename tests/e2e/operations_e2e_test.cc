@@ -175,6 +175,31 @@ TEST_F(OperationsE2eTest, ProgressArrivesInOrderAndEndsDone) {
   EXPECT_TRUE(intermediate);
 }
 
+// A request that is over within milliseconds (cached stats) still reports its final update: the
+// follower may first be told NOT_FOUND, before the request is registered, and must watch once more
+// after the request has returned (it failed that way about once per CI run before).
+TEST_F(OperationsE2eTest, QuickRequestsStillReportTheirEnd) {
+  client::ClearFlowClient c(server_->address(), 30s);
+  ASSERT_TRUE(c.ComputeAttributeStats("builtin/saddle", "q", 0).ok());  // later calls: cached
+  std::mutex mutex;
+  std::vector<v1::OperationProgress> seen;
+  c.SetProgressCallback([&](const v1::OperationProgress& p) {
+    std::lock_guard<std::mutex> lock(mutex);
+    seen.push_back(p);
+  });
+  for (int i = 0; i < 40; ++i) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      seen.clear();
+    }
+    ASSERT_TRUE(c.ComputeAttributeStats("builtin/saddle", "q", 0).ok());
+    std::lock_guard<std::mutex> lock(mutex);
+    ASSERT_FALSE(seen.empty()) << "call " << i << ": no update at all";
+    EXPECT_TRUE(seen.back().done()) << "call " << i;
+    EXPECT_EQ(seen.back().code(), 0) << "call " << i;
+  }
+}
+
 TEST_F(OperationsE2eTest, DeadlineStopsALongComputationAndTheServerGoesOn) {
   client::ClearFlowClient setup(server_->address(), 10s);
   const std::string session = NewSession(setup);

@@ -41,7 +41,8 @@ def from_proto(p: pb.OperationProgress) -> Progress:
 
 class Follower:
     """Follows one request from a second stream while it runs. The watch may reach the server
-    before the request itself (NOT_FOUND): it retries until the request is over."""
+    before the request itself (NOT_FOUND): it retries until the request is over, and once more
+    after that."""
 
     def __init__(self, stub, request_id: str, callback: Callable[[Progress], None]):
         self._stub = stub
@@ -55,6 +56,7 @@ class Follower:
 
     def _follow(self):
         request = pb.WatchOperationRequest(request_id=self._request_id)
+        last_try = False
         while True:
             with self._lock:
                 self._call = self._stub.WatchOperation(request)
@@ -65,10 +67,12 @@ class Follower:
                         return
                 return
             except grpc.RpcError as error:
-                if error.code() != grpc.StatusCode.NOT_FOUND or self._request_done.is_set():
+                if error.code() != grpc.StatusCode.NOT_FOUND or last_try:
                     return
-            if self._request_done.wait(0.02):
-                return
+            # Not registered yet. Once the request has returned, one more watch: a quick request
+            # may have started and finished between two tries, and the server keeps it findable
+            # for a while after it finished, so that watch still delivers its final update.
+            last_try = self._request_done.wait(0.02)
 
     def finish(self, grace: float = 2.0):
         """The request returned: give its final update a moment, then stop watching."""
