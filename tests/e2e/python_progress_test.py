@@ -59,6 +59,27 @@ class ProgressTest(unittest.TestCase):
         self.assertTrue(all(not u.done for u in mine[:-1]))
         self.assertEqual(len({u.request_id for u in mine}), 1)
 
+    def test_quick_requests_still_report_their_end(self):
+        # Cached stats are over within milliseconds: the follower may be told NOT_FOUND before the
+        # request is registered and must watch once more after it returned.
+        updates = []
+        lock = threading.Lock()
+
+        def on_progress(p):
+            with lock:
+                updates.append(p)
+
+        with clearflow.Client(self.server.address, on_progress=on_progress) as cf:
+            cf.stats("builtin/saddle", "q")
+            for i in range(30):
+                with lock:
+                    updates.clear()
+                cf.stats("builtin/saddle", "q")
+                with lock:
+                    self.assertTrue(updates, f"call {i}: no update at all")
+                    self.assertTrue(updates[-1].done, f"call {i}")
+                    self.assertEqual(updates[-1].code, Code.OK)
+
     def test_cancel_from_a_second_client_stops_the_request(self):
         with clearflow.Client(self.server.address) as cf, \
                 clearflow.Client(self.server.address) as other, cf.session() as s:
