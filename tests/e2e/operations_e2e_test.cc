@@ -271,10 +271,16 @@ TEST_F(OperationsE2eTest, LiveRecomputationWaitsForTheSessionsEarlierCall) {
   client::ClearFlowClient a(server_->address(), 120s), b(server_->address(), 120s);
   const std::string session = NewSession(a);
   a.SetRequestId("strand-a");
-  auto long_job = std::async(std::launch::async, [&] {
-    return a.ComputeStreamlines(LongStreamlines(session)).status();
-  });
-  ASSERT_TRUE(WaitRunning("strand-a"));
+  // Well beyond the 1.5 s below (it is cancelled then): LongStreamlines alone sometimes ended within
+  // 1.5 s here, and the live frame then rightly followed it. The same lines in 3.3x the steps
+  // (99M points, under the 100M a request may hold).
+  v1::ComputeStreamlinesRequest longer = LongStreamlines(session);
+  longer.mutable_params()->set_step(0.003);
+  longer.mutable_params()->set_max_steps(990);
+  auto long_job = std::async(std::launch::async, [&] { return a.ComputeStreamlines(longer).status(); });
+  ASSERT_TRUE(WaitFor("strand-a", [](const v1::OperationProgress& p) {
+    return !p.done() && p.stage() != "queued" && p.fraction() > 0;  // running: holds the session's strand
+  }));
   v1::InteractRequest request;
   request.set_request_id(7);
   request.set_session(session);
