@@ -392,7 +392,26 @@ TEST(ServerLogE2eTest, OneJsonLinePerRequestAndAGracefulDrain) {
   v1::ComputeStreamlinesRequest request = LongStreamlines(session->name());
   request.mutable_seeds()->DeleteSubrange(10'000, request.seeds_size() - 10'000);
   auto in_flight = std::async(std::launch::async, [&] { return c.ComputeStreamlines(request); });
-  std::this_thread::sleep_for(100ms);
+  // SIGTERM once the server has the call (a fixed sleep could stop it before the call arrived).
+  {
+    auto stub = v1::ClearFlowService::NewStub(grpc::CreateChannel(server->address(), grpc::InsecureChannelCredentials()));
+    bool registered = false;
+    for (int i = 0; i < 1500 && !registered; ++i) {
+      grpc::ClientContext context;
+      context.set_deadline(std::chrono::system_clock::now() + 10s);
+      v1::WatchOperationRequest watch;
+      watch.set_request_id("log-drain-1");
+      auto reader = stub->WatchOperation(&context, watch);
+      v1::OperationProgress p;
+      registered = reader->Read(&p);
+      context.TryCancel();
+      while (reader->Read(&p)) {
+      }
+      reader->Finish();
+      if (!registered) std::this_thread::sleep_for(20ms);
+    }
+    ASSERT_TRUE(registered) << "the call never reached the server";
+  }
   const int exit_code = server->Stop();
   auto drained = in_flight.get();
   EXPECT_TRUE(drained.ok()) << drained.status();
