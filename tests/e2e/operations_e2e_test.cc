@@ -47,6 +47,38 @@ v1::ComputeStreamlinesRequest LongStreamlines(const std::string& session) {
   return request;
 }
 
+// Follows request `id` on the server at `address` until `until` holds for an update (true) or the
+// watch ends (false).
+template <typename Predicate>
+bool WatchUntil(const std::string& address, const std::string& id, Predicate until) {
+  auto stub = v1::ClearFlowService::NewStub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + 60s);
+  v1::WatchOperationRequest request;
+  request.set_request_id(id);
+  auto reader = stub->WatchOperation(&context, request);
+  v1::OperationProgress p;
+  bool held = false;
+  while (!held && reader->Read(&p)) held = until(p);
+  if (held) context.TryCancel();
+  while (reader->Read(&p)) {
+  }
+  reader->Finish();
+  return held;
+}
+
+// Waits (up to 30 s) until request `id` has reached the server at `address`, in a stage `accept`
+// takes.
+template <typename Predicate>
+bool WaitForAt(const std::string& address, const std::string& id, Predicate accept) {
+  const auto end = std::chrono::steady_clock::now() + 30s;
+  while (std::chrono::steady_clock::now() < end) {
+    if (WatchUntil(address, id, accept)) return true;
+    std::this_thread::sleep_for(20ms);
+  }
+  return false;
+}
+
 class OperationsE2eTest : public CliSuite {
  protected:
   static void SetUpTestSuite() { StartServer({"--workers", "1", "--max-queued", "1"}); }
@@ -60,33 +92,9 @@ class OperationsE2eTest : public CliSuite {
     EXPECT_TRUE(s.ok()) << s.status();
     return s.ok() ? s->name() : "";
   }
-  // Follows request `id` until `until` holds for an update (true) or the watch ends (false).
-  template <typename Predicate>
-  static bool WatchUntil(const std::string& id, Predicate until) {
-    auto stub = Stub();
-    grpc::ClientContext context;
-    context.set_deadline(std::chrono::system_clock::now() + 60s);
-    v1::WatchOperationRequest request;
-    request.set_request_id(id);
-    auto reader = stub->WatchOperation(&context, request);
-    v1::OperationProgress p;
-    bool held = false;
-    while (!held && reader->Read(&p)) held = until(p);
-    if (held) context.TryCancel();
-    while (reader->Read(&p)) {
-    }
-    reader->Finish();
-    return held;
-  }
-  // Waits (up to 30 s) until request `id` has reached the server, in a stage `accept` takes.
   template <typename Predicate>
   static bool WaitFor(const std::string& id, Predicate accept) {
-    const auto end = std::chrono::steady_clock::now() + 30s;
-    while (std::chrono::steady_clock::now() < end) {
-      if (WatchUntil(id, accept)) return true;
-      std::this_thread::sleep_for(20ms);
-    }
-    return false;
+    return WaitForAt(server_->address(), id, accept);
   }
   static bool WaitRunning(const std::string& id) {
     return WaitFor(id, [](const v1::OperationProgress& p) {
@@ -393,25 +401,8 @@ TEST(ServerLogE2eTest, OneJsonLinePerRequestAndAGracefulDrain) {
   request.mutable_seeds()->DeleteSubrange(10'000, request.seeds_size() - 10'000);
   auto in_flight = std::async(std::launch::async, [&] { return c.ComputeStreamlines(request); });
   // SIGTERM once the server has the call (a fixed sleep could stop it before the call arrived).
-  {
-    auto stub = v1::ClearFlowService::NewStub(grpc::CreateChannel(server->address(), grpc::InsecureChannelCredentials()));
-    bool registered = false;
-    for (int i = 0; i < 1500 && !registered; ++i) {
-      grpc::ClientContext context;
-      context.set_deadline(std::chrono::system_clock::now() + 10s);
-      v1::WatchOperationRequest watch;
-      watch.set_request_id("log-drain-1");
-      auto reader = stub->WatchOperation(&context, watch);
-      v1::OperationProgress p;
-      registered = reader->Read(&p);
-      context.TryCancel();
-      while (reader->Read(&p)) {
-      }
-      reader->Finish();
-      if (!registered) std::this_thread::sleep_for(20ms);
-    }
-    ASSERT_TRUE(registered) << "the call never reached the server";
-  }
+  ASSERT_TRUE(WaitForAt(server->address(), "log-drain-1", [](const v1::OperationProgress&) { return true; }))
+      << "the call never reached the server";
   const int exit_code = server->Stop();
   auto drained = in_flight.get();
   EXPECT_TRUE(drained.ok()) << drained.status();

@@ -20,6 +20,18 @@ from python_server import ServerProcess  # noqa: E402
 Code = grpc.StatusCode
 
 
+def collector():
+    """A progress callback that appends every update to a list, with the lock guarding it."""
+    updates = []
+    lock = threading.Lock()
+
+    def on_progress(p):
+        with lock:
+            updates.append(p)
+
+    return updates, lock, on_progress
+
+
 def seeds(n):
     """n seeds spread over the ABC box (deterministic)."""
     return [(0.5 + 5.0 * ((i * 37) % 1000) / 1000.0, 0.5 + 5.0 * ((i * 91) % 997) / 997.0,
@@ -36,13 +48,7 @@ class ProgressTest(unittest.TestCase):
         cls.server.stop()
 
     def test_progress_callback_sees_ordered_updates_and_a_final_done(self):
-        updates = []
-        lock = threading.Lock()
-
-        def on_progress(p):
-            with lock:
-                updates.append(p)
-
+        updates, lock, on_progress = collector()
         with clearflow.Client(self.server.address, on_progress=on_progress) as cf:
             with cf.session() as s:
                 lines = s.streamlines("builtin/abc", seeds(20000), step=0.01, max_steps=300,
@@ -62,13 +68,7 @@ class ProgressTest(unittest.TestCase):
     def test_quick_requests_still_report_their_end(self):
         # Cached stats are over within milliseconds: the follower may be told NOT_FOUND before the
         # request is registered and must watch once more after it returned.
-        updates = []
-        lock = threading.Lock()
-
-        def on_progress(p):
-            with lock:
-                updates.append(p)
-
+        updates, lock, on_progress = collector()
         with clearflow.Client(self.server.address, on_progress=on_progress) as cf:
             cf.stats("builtin/saddle", "q")
             for i in range(30):

@@ -151,6 +151,26 @@ TEST(SubpixelCull, OpaqueDrawsDropWhatTheMeshItselfHides) {
   EXPECT_EQ(n, 99u + 1 + 1 + 1);
 }
 
+// The scene at 320x240 (with depth) under its fitted camera, with culling and without.
+struct WithAndWithout {
+  absl::StatusOr<render::Frame> culled, whole;
+};
+WithAndWithout RenderWithAndWithoutCulling(render::Renderer* r, const render::Scene& scene, bool silhouettes) {
+  auto prepared = r->Prepare(scene);
+  EXPECT_TRUE(prepared.ok()) << prepared.status();
+  if (!prepared.ok()) return {prepared.status(), prepared.status()};
+  const render::Camera camera = FitCamera(scene, 1, 30, 35);
+  render::RenderSettings s;
+  s.width = 320;
+  s.height = 240;
+  s.read_depth = true;
+  s.silhouettes = silhouettes;
+  WithAndWithout out{r->Render(**prepared, camera, s), absl::UnknownError("not rendered")};
+  s.subpixel_culling = false;
+  out.whole = r->Render(**prepared, camera, s);
+  return out;
+}
+
 TEST(SubpixelCull, FineMeshRendersTheSameBytesWithAndWithout) {
   CLEARFLOW_REQUIRE_RENDERER(r);
   size_t opaque_culled = 0;
@@ -159,17 +179,7 @@ TEST(SubpixelCull, FineMeshRendersTheSameBytesWithAndWithout) {
     scene.meshes.push_back(render::MakeTorus(Vec3f::Zero(), 1.0f, 0.4f, 600, 250));  // 300,000 triangles
     scene.meshes[0].opacity = opacity;
     ASSERT_GE(scene.meshes[0].triangles.size(), render::kSubpixelCullMinTriangles);
-    auto prepared = r->Prepare(scene);
-    ASSERT_TRUE(prepared.ok()) << prepared.status();
-    const render::Camera camera = FitCamera(scene, 1, 30, 35);
-    render::RenderSettings s;
-    s.width = 320;
-    s.height = 240;
-    s.read_depth = true;
-    s.silhouettes = opacity == 1.0f;
-    auto culled = r->Render(**prepared, camera, s);
-    s.subpixel_culling = false;
-    auto whole = r->Render(**prepared, camera, s);
+    const auto [culled, whole] = RenderWithAndWithoutCulling(r, scene, opacity == 1.0f);
     ASSERT_TRUE(culled.ok() && whole.ok());
     EXPECT_GT(culled->culled_triangles, scene.meshes[0].triangles.size() / 4) << "opacity " << opacity;
     // The opaque draw also drops triangles of the torus's hidden far side (7% of all here).
@@ -199,16 +209,7 @@ TEST(SubpixelCull, HiddenInnerSphereRendersTheSameBytes) {
   for (const auto& t : inner.triangles) outer.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
   render::Scene scene;
   scene.meshes.push_back(std::move(outer));
-  auto prepared = r->Prepare(scene);
-  ASSERT_TRUE(prepared.ok()) << prepared.status();
-  const render::Camera camera = FitCamera(scene, 1, 30, 35);
-  render::RenderSettings s;
-  s.width = 320;
-  s.height = 240;
-  s.read_depth = true;
-  auto culled = r->Render(**prepared, camera, s);
-  s.subpixel_culling = false;
-  auto whole = r->Render(**prepared, camera, s);
+  const auto [culled, whole] = RenderWithAndWithoutCulling(r, scene, false);
   ASSERT_TRUE(culled.ok() && whole.ok());
   // More than the outer sphere's far half plus most of the inner sphere.
   EXPECT_GT(culled->culled_triangles, outer_triangles / 2 + (scene.meshes[0].triangles.size() - outer_triangles) * 3 / 4);
