@@ -324,19 +324,22 @@ int main(int argc, char** argv) {
     const Eigen::Matrix4f view_proj = frame->projection * frame->view;
     clearflow::render::CullScratch scratch;
     std::vector<unsigned> kept;
-    for (const bool hidden : {false, true}) {
-      std::vector<double> times;
-      size_t n = 0;
-      for (int f = 0; f < std::max(frames, 5); ++f) {
-        const auto a = Clock::now();
-        n = clearflow::render::KeepCoveringTriangles(view_proj, g_width, g_height, positions, order.triangles, kept,
-                                                     scratch, hidden);
-        times.push_back(Seconds(a, Clock::now()));
+    // threads 0: as the renderer runs it (one part per hardware thread); 1: its CPU cost.
+    for (const int threads : {0, 1}) {
+      for (const bool hidden : {false, true}) {
+        std::vector<double> times;
+        size_t n = 0;
+        for (int f = 0; f < std::max(frames, 5); ++f) {
+          const auto a = Clock::now();
+          n = clearflow::render::KeepCoveringTriangles(view_proj, g_width, g_height, positions, order.triangles, kept,
+                                                       scratch, hidden, threads);
+          times.push_back(Seconds(a, Clock::now()));
+        }
+        std::sort(times.begin(), times.end());
+        std::printf("cull pass %-22s %-9s %zu of %zu triangles kept, median %.2f ms (min %.2f)\n",
+                    hidden ? "(coverage + hidden)" : "(coverage only)", threads == 1 ? "1 thread" : "all", n,
+                    order.triangles.size(), 1e3 * times[times.size() / 2], 1e3 * times.front());
       }
-      std::sort(times.begin(), times.end());
-      std::printf("cull pass %-22s %zu of %zu triangles kept, median %.2f ms (min %.2f)\n",
-                  hidden ? "(coverage + hidden)" : "(coverage only)", n, order.triangles.size(),
-                  1e3 * times[times.size() / 2], 1e3 * times.front());
     }
     return rc;
   }

@@ -14,9 +14,16 @@ namespace {
 
 constexpr uint32_t kKeep = 0xffffffffu;  // pixel[] marks (a pixel index is below width * height)
 constexpr uint32_t kDrop = 0xfffffffeu;
-// Triangles whose box holds up to (1 + kMaxExtra)^2 centres take part in the hidden test; pixel[]
-// then holds the first centre's index and extent[] the extra centres per axis (x | y << 4).
+// Triangles whose box holds up to (1 + kMaxExtra)^2 centres are tested centre by centre (dropped
+// when they may cover none; in the hidden test, occluders and candidates); pixel[] then holds the
+// first centre's index and box[] the extra centres per axis and which centres the triangle may
+// cover (BoxBits). Larger ones are kept.
 constexpr int kMaxExtra = 2;  // larger boxes: no more culled on the 1M isosurface
+// box[] layout: extra centres along x (2 bits), along y (2 bits), then one bit per centre
+// (j * 3 + i) that the triangle may cover.
+constexpr uint16_t BoxBits(int ex, int ey, unsigned may_cover) {
+  return static_cast<uint16_t>(static_cast<unsigned>(ex) | static_cast<unsigned>(ey) << 2 | may_cover << 4);
+}
 constexpr uint32_t kNoBound = 0x7f800000u;  // +inf as float bits: no occluder
 constexpr float kBehind = -1e30f;  // window x of a vertex on or behind the eye plane
 // A centre is surely covered when it lies this far (px) inside every edge: llvmpipe snaps vertices
@@ -32,26 +39,40 @@ inline int CeilNonNegative(float v) {
   return i + (static_cast<float>(i) < v ? 1 : 0);
 }
 
-// The edge functions of a triangle, oriented to be positive inside and offset by kInsideMargin
-// times the edge's length: all three positive at a point = the point lies that far inside.
-struct InsetEdges {
-  std::array<Eigen::Vector3f, 3> edge;  // (A, B, C): the function at (x, y) is A x + B y + C
+// The edge functions of a triangle relative to its first vertex (small numbers, so float keeps
+// ~1e-6 px), oriented positive inside, and kInsideMargin times each edge's length: a point whose
+// three functions exceed their margins lies that far inside (surely covered); one whose functions
+// all exceed minus their margins may be covered (llvmpipe's snapped edges, and its fill rule for a
+// centre on an edge); a point failing that is outside whatever the rasterizer rounds.
+struct TriangleEdges {
+  Eigen::Vector2f origin;
+  std::array<Eigen::Vector3f, 3> edge;  // (A, B, C): the function at local (x, y) is A x + B y + C
+  std::array<float, 3> margin;
   bool valid;                           // false for a triangle without area
 
-  InsetEdges(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c) {
-    const float area = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+  TriangleEdges(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c) : origin(a.x(), a.y()) {
+    const Eigen::Vector2f pa(0.0f, 0.0f), pb(b.x() - a.x(), b.y() - a.y()), pc(c.x() - a.x(), c.y() - a.y());
+    const float area = pb.x() * pc.y() - pb.y() * pc.x();
     valid = area != 0.0f;
     const float s = area > 0.0f ? 1.0f : -1.0f;
-    // Edge u -> v: s * ((v - u) x (q - u)) - margin * |v - u|.
-    auto line = [s](const Eigen::Vector3f& u, const Eigen::Vector3f& v) {
+    // Edge u -> v: s * ((v - u) x (q - u)).
+    auto line = [s](const Eigen::Vector2f& u, const Eigen::Vector2f& v) {
       const float dx = v.x() - u.x(), dy = v.y() - u.y();
-      return Eigen::Vector3f(-s * dy, s * dx, s * (dy * u.x() - dx * u.y()) - kInsideMargin * std::sqrt(dx * dx + dy * dy));
+      return Eigen::Vector3f(-s * dy, s * dx, s * (dy * u.x() - dx * u.y()));
     };
-    edge = {line(a, b), line(b, c), line(c, a)};
+    edge = {line(pa, pb), line(pb, pc), line(pc, pa)};
+    margin = {kInsideMargin * pb.norm(), kInsideMargin * (pc - pb).norm(), kInsideMargin * pc.norm()};
   }
-  bool Inside(float x, float y) const {  // one branch-free test
-    auto at = [x, y](const Eigen::Vector3f& e) { return e.x() * x + e.y() * y + e.z() > 0.0f; };
-    return valid & at(edge[0]) & at(edge[1]) & at(edge[2]);
+  // Bit 0: the point may be covered; bit 1: it surely is. Branch-free.
+  unsigned Coverage(float x, float y) const {
+    x -= origin.x();
+    y -= origin.y();
+    const float f0 = edge[0].x() * x + edge[0].y() * y + edge[0].z();
+    const float f1 = edge[1].x() * x + edge[1].y() * y + edge[1].z();
+    const float f2 = edge[2].x() * x + edge[2].y() * y + edge[2].z();
+    const bool maybe = (f0 > -margin[0]) & (f1 > -margin[1]) & (f2 > -margin[2]);
+    const bool surely = (f0 > margin[0]) & (f1 > margin[1]) & (f2 > margin[2]);
+    return static_cast<unsigned>(maybe) | static_cast<unsigned>(surely) << 1;
   }
 };
 
@@ -61,6 +82,119 @@ struct InsetEdges {
 inline void LowerBound(uint32_t& slot, uint32_t value) {
   std::atomic_ref<uint32_t> a(slot);
   if (value < a.load(std::memory_order_relaxed)) a.store(value, std::memory_order_relaxed);
+}
+
+// Raw views of the pass's arrays, copied into each part (see KeepCoveringTriangles).
+struct Pointers {
+  const Eigen::Vector3f* window;
+  const std::array<unsigned, 3>* triangles;
+  uint32_t* pixel;
+  uint16_t* box;
+  float* near_depth;
+  uint32_t* bound;
+};
+struct Viewport {
+  int width;
+  float max_x, max_y;  // the last pixel centres, shifted to integers
+};
+constexpr float kSlack = 1.0f / 64;  // box widening: a centre on the box's edge counts as inside
+
+// Sets pixel[t] for the triangles in [begin, end), and for those tested centre by centre box[t],
+// and, if drop_hidden, near_depth[t] and the bound of the centres each surely covers.
+void ClassifyTriangles(const Pointers p, const Viewport vp, const bool drop_hidden, const size_t begin,
+                       const size_t end) {
+  const Eigen::Vector3f* const __restrict wv = p.window;
+  const std::array<unsigned, 3>* const __restrict tris = p.triangles;
+  uint32_t* const __restrict pix = p.pixel;
+  uint16_t* const __restrict box = p.box;
+  float* const __restrict near_depth = p.near_depth;
+  uint32_t* const bound = p.bound;  // shared between parts (LowerBound)
+  const int width = vp.width;
+  const float max_x = vp.max_x, max_y = vp.max_y;
+  for (size_t t = begin; t < end; ++t) {
+    const std::array<unsigned, 3> tri = tris[t];
+    const Eigen::Vector3f a = wv[tri[0]], b = wv[tri[1]], c = wv[tri[2]];
+    if (a.x() < -1e29f || b.x() < -1e29f || c.x() < -1e29f) {
+      pix[t] = kKeep;
+      continue;
+    }
+    const float lo_x = std::max(std::min(std::min(a.x(), b.x()), c.x()) - kSlack, 0.0f);
+    const float hi_x = std::min(std::max(std::max(a.x(), b.x()), c.x()) + kSlack, max_x);
+    const float lo_y = std::max(std::min(std::min(a.y(), b.y()), c.y()) - kSlack, 0.0f);
+    const float hi_y = std::min(std::max(std::max(a.y(), b.y()), c.y()) + kSlack, max_y);
+    // Some integer in [lo, hi] on both axes? lo >= 0 here, so truncation is floor; hi < lo
+    // (also when hi < 0) leaves none.
+    const int cx = CeilNonNegative(lo_x), cy = CeilNonNegative(lo_y);
+    const bool covers = hi_x >= lo_x && hi_y >= lo_y && static_cast<int>(hi_x) >= cx && static_cast<int>(hi_y) >= cy;
+    if (!covers) {
+      pix[t] = kDrop;
+      continue;
+    }
+    const int ex = static_cast<int>(hi_x) - cx, ey = static_cast<int>(hi_y) - cy;  // extra centres per axis
+    const TriangleEdges edges(a, b, c);
+    if (ex > kMaxExtra || ey > kMaxExtra || !edges.valid) {
+      pix[t] = kKeep;
+      continue;
+    }
+    unsigned may = 0, surely = 0;
+    for (int j = 0; j <= ey; ++j) {
+      for (int i = 0; i <= ex; ++i) {
+        const unsigned cover = edges.Coverage(static_cast<float>(cx + i), static_cast<float>(cy + j));
+        const int bit = j * 3 + i;
+        may |= (cover & 1u) << bit;
+        surely |= (cover >> 1) << bit;
+      }
+    }
+    if (may == 0) {  // its box holds centres, but the triangle passes beside them all
+      pix[t] = kDrop;
+      continue;
+    }
+    const float z_near = std::min(std::min(a.z(), b.z()), c.z()), z_far = std::max(std::max(a.z(), b.z()), c.z());
+    if (!drop_hidden || z_near < 0.0f || z_far > 1.0f) {
+      pix[t] = kKeep;
+      continue;
+    }
+    const uint32_t at = static_cast<uint32_t>(cy) * static_cast<uint32_t>(width) + static_cast<uint32_t>(cx);
+    pix[t] = at;
+    box[t] = BoxBits(ex, ey, may);
+    near_depth[t] = z_near;
+    const uint32_t far_bits = std::bit_cast<uint32_t>(z_far);
+    for (unsigned m = surely; m != 0; m &= m - 1) {
+      const int bit = std::countr_zero(m);
+      LowerBound(bound[at + static_cast<uint32_t>(bit / 3 * width + bit % 3)], far_bits);
+    }
+  }
+}
+
+// Writes to out the indices of the kept triangles in [begin, end), in order; returns their count
+// times 3.
+size_t CompactKept(const Pointers p, const int width, const size_t begin, const size_t end, unsigned* const out_idx) {
+  const std::array<unsigned, 3>* const __restrict tris = p.triangles;
+  const uint32_t* const __restrict pix = p.pixel;
+  const uint16_t* const __restrict box = p.box;
+  const float* const __restrict near_depth = p.near_depth;
+  const uint32_t* const __restrict bound = p.bound;
+  size_t out = 0;
+  for (size_t t = begin; t < end; ++t) {
+    const uint32_t at = pix[t];
+    bool keep = at == kKeep;
+    if (!keep && at != kDrop) {  // hidden only if behind the bound at every centre it may cover
+      const float z = near_depth[t] - kDepthMargin;
+      for (unsigned m = box[t] >> 4u; m != 0 && !keep; m &= m - 1) {
+        const int bit = std::countr_zero(m);
+        // A bound of +inf (no occluder) keeps the triangle.
+        keep = !(z > std::bit_cast<float>(bound[at + static_cast<uint32_t>(bit / 3 * width + bit % 3)]));
+      }
+    }
+    // Written unconditionally, kept by advancing `out` (the write position never passes the
+    // triangle's own slot, so this never overwrites a kept triangle of the range).
+    const std::array<unsigned, 3> tri = tris[t];
+    out_idx[out] = tri[0];
+    out_idx[out + 1] = tri[1];
+    out_idx[out + 2] = tri[2];
+    out += keep ? 3 : 0;
+  }
+  return out;
 }
 
 }  // namespace
@@ -97,95 +231,34 @@ size_t KeepCoveringTriangles(const Eigen::Matrix4f& view_proj, int width, int he
                                                                                      : Eigen::Vector3f(kBehind, 0, 0);
     }
   });
-  constexpr float kSlack = 1.0f / 64;
   const float max_x = static_cast<float>(width - 1), max_y = static_cast<float>(height - 1);
   const size_t nt = triangles.size();
   scratch.pixel.resize(nt);
+  scratch.box.resize(nt);
   if (drop_hidden) {
     scratch.near_depth.resize(nt);
-    scratch.extent.resize(nt);
     scratch.bound.assign(static_cast<size_t>(width) * static_cast<size_t>(height), kNoBound);
   }
-  float* const near_depth = scratch.near_depth.data();
-  uint32_t* const bound = scratch.bound.data();
-  uint32_t* const pix = scratch.pixel.data();
-  uint8_t* const ext = scratch.extent.data();
-  const Eigen::Vector3f* const wv = win.data();
-  const std::array<unsigned, 3>* const tris = triangles.data();
+  // The passes below read these through local copies of the pointers: the lambdas' captures are
+  // references, and a store through one array made the compiler reload
+  // every captured pointer after it, ~2 loads per access.
+  const Pointers ptr{win.data(), triangles.data(), scratch.pixel.data(), scratch.box.data(),
+                     scratch.near_depth.data(), scratch.bound.data()};
+  const Viewport vp{width, max_x, max_y};
   // Classify every triangle: no centre (drop), a small box (its first centre and extent; an
   // occluder of the centres it surely covers), or keep.
   const int parts = parts_for(nt);
-  RunParts(parts, [&](int part) {
+  RunParts(parts, [&, ptr, vp, drop_hidden](int part) {
     const auto [begin, end] = slice(nt, part, parts);
-    for (size_t t = begin; t < end; ++t) {
-      const std::array<unsigned, 3> tri = tris[t];
-      const Eigen::Vector3f a = wv[tri[0]], b = wv[tri[1]], c = wv[tri[2]];
-      if (a.x() < -1e29f || b.x() < -1e29f || c.x() < -1e29f) {
-        pix[t] = kKeep;
-        continue;
-      }
-      const float lo_x = std::max(std::min(std::min(a.x(), b.x()), c.x()) - kSlack, 0.0f);
-      const float hi_x = std::min(std::max(std::max(a.x(), b.x()), c.x()) + kSlack, max_x);
-      const float lo_y = std::max(std::min(std::min(a.y(), b.y()), c.y()) - kSlack, 0.0f);
-      const float hi_y = std::min(std::max(std::max(a.y(), b.y()), c.y()) + kSlack, max_y);
-      // Some integer in [lo, hi] on both axes? lo >= 0 here, so truncation is floor; hi < lo
-      // (also when hi < 0) leaves none.
-      const int cx = CeilNonNegative(lo_x), cy = CeilNonNegative(lo_y);
-      const bool covers = hi_x >= lo_x && hi_y >= lo_y && static_cast<int>(hi_x) >= cx && static_cast<int>(hi_y) >= cy;
-      if (!covers) {
-        pix[t] = kDrop;
-        continue;
-      }
-      const float z_near = std::min(std::min(a.z(), b.z()), c.z()), z_far = std::max(std::max(a.z(), b.z()), c.z());
-      const int ex = static_cast<int>(hi_x) - cx, ey = static_cast<int>(hi_y) - cy;  // extra centres per axis
-      if (!drop_hidden || ex > kMaxExtra || ey > kMaxExtra || z_near < 0.0f || z_far > 1.0f) {
-        pix[t] = kKeep;
-        continue;
-      }
-      const uint32_t at = static_cast<uint32_t>(cy) * static_cast<uint32_t>(width) + static_cast<uint32_t>(cx);
-      pix[t] = at;
-      ext[t] = static_cast<uint8_t>(ex | ey << 4);
-      near_depth[t] = z_near;
-      const InsetEdges edges(a, b, c);
-      const uint32_t far_bits = std::bit_cast<uint32_t>(z_far);
-      for (int j = 0; j <= ey; ++j) {
-        for (int i = 0; i <= ex; ++i) {
-          if (edges.Inside(static_cast<float>(cx + i), static_cast<float>(cy + j))) {
-            LowerBound(bound[at + static_cast<uint32_t>(j * width + i)], far_bits);
-          }
-        }
-      }
-    }
+    ClassifyTriangles(ptr, vp, drop_hidden, begin, end);
   });
   kept.resize(nt * 3);
   unsigned* const out_idx = kept.data();
   // Each part compacts its own contiguous range, then the ranges are moved together in order.
   std::vector<size_t> counts(static_cast<size_t>(parts), 0);
-  RunParts(parts, [&](int part) {
+  RunParts(parts, [&, ptr, width](int part) {
     const auto [begin, end] = slice(nt, part, parts);
-    size_t out = begin * 3;
-    for (size_t t = begin; t < end; ++t) {
-      const uint32_t at = pix[t];
-      bool keep = at == kKeep;
-      if (!keep && at != kDrop) {  // hidden only if behind the bound at every centre of its box
-        const uint32_t ex = ext[t] & 15u, ey = ext[t] >> 4;
-        const float z = near_depth[t] - kDepthMargin;
-        for (uint32_t j = 0; j <= ey && !keep; ++j) {
-          for (uint32_t i = 0; i <= ex && !keep; ++i) {
-            // A bound of +inf (no occluder) keeps the triangle.
-            keep = !(z > std::bit_cast<float>(bound[at + j * static_cast<uint32_t>(width) + i]));
-          }
-        }
-      }
-      // Written unconditionally, kept by advancing `out` (t * 3 >= out, so this never overwrites
-      // a kept triangle of the range).
-      const std::array<unsigned, 3> tri = tris[t];
-      out_idx[out] = tri[0];
-      out_idx[out + 1] = tri[1];
-      out_idx[out + 2] = tri[2];
-      out += keep ? 3 : 0;
-    }
-    counts[static_cast<size_t>(part)] = out - begin * 3;
+    counts[static_cast<size_t>(part)] = CompactKept(ptr, width, begin, end, out_idx + begin * 3);
   });
   size_t at = counts[0];
   for (int part = 1; part < parts; ++part) {

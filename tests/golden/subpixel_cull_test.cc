@@ -70,11 +70,22 @@ TEST(SubpixelCull, KeepsEveryTriangleThatCoversAPixelCentre) {
       dropped_empty += !is_kept[t];
     }
   }
-  // Most triangles that cover nothing go (those whose box holds a centre stay).
+  // Nearly all triangles that cover nothing go, also those whose box holds centres that they pass
+  // beside (kept: those within 1/32 px of a centre, and those whose box is wider than 3 centres).
   EXPECT_GT(covering, 10'000u);
-  EXPECT_GT(dropped_empty, (tris.size() - covering) / 2) << covering << " covering";
+  EXPECT_GT(dropped_empty, (tris.size() - covering) * 9 / 10) << covering << " covering";
   // Kept triangles keep their order.
   for (size_t k = 3; k < kept.size(); k += 3) ASSERT_LT(kept[k - 3], kept[k]);
+
+  // Their boxes hold the centre (5.5, 5.5); the first passes 0.07 px beside it: dropped; the second
+  // has it on its long edge (the fill rule may give it the pixel), the third holds it: kept.
+  const std::vector<Vec3f> beside = {Vec3f(5.0f, 5.0f, 0), Vec3f(5.9f, 5.0f, 0), Vec3f(5.0f, 5.9f, 0),
+                                     Vec3f(5.0f, 5.0f, 0), Vec3f(6.0f, 5.0f, 0), Vec3f(5.0f, 6.0f, 0),
+                                     Vec3f(5.0f, 5.0f, 0), Vec3f(6.1f, 5.0f, 0), Vec3f(5.0f, 6.1f, 0)};
+  const std::vector<std::array<unsigned, 3>> three = {{0, 1, 2}, {3, 4, 5}, {6, 7, 8}};
+  ASSERT_EQ(render::KeepCoveringTriangles(view_proj, w, h, beside, three, kept, scratch), 2u);
+  EXPECT_EQ(kept[0], 3u);
+  EXPECT_EQ(kept[3], 6u);
 
   std::vector<Vec3f> behind = {Vec3f(10, 10, 0), Vec3f(10.2f, 10, 2), Vec3f(10, 10.2f, 0)};
   std::vector<std::array<unsigned, 3>> one = {{0, 1, 2}};
@@ -182,11 +193,11 @@ TEST(SubpixelCull, FineMeshRendersTheSameBytesWithAndWithout) {
     const auto [culled, whole] = RenderWithAndWithoutCulling(r, scene, opacity == 1.0f);
     ASSERT_TRUE(culled.ok() && whole.ok());
     EXPECT_GT(culled->culled_triangles, scene.meshes[0].triangles.size() / 4) << "opacity " << opacity;
-    // The opaque draw also drops triangles of the torus's hidden far side (7% of all here).
+    // The opaque draw also drops triangles of the torus's hidden far side (3.7% of all here).
     if (opacity == 1.0f) {
       opaque_culled = culled->culled_triangles;
     } else {
-      EXPECT_GT(opaque_culled, culled->culled_triangles + scene.meshes[0].triangles.size() / 20);
+      EXPECT_GT(opaque_culled, culled->culled_triangles + scene.meshes[0].triangles.size() / 50);
     }
     EXPECT_EQ(whole->culled_triangles, 0u);
     EXPECT_EQ(culled->image.rgba, whole->image.rgba) << "opacity " << opacity;
