@@ -3,7 +3,7 @@
 //   clearflow_render_bench [--frames N] [--case all|glyphs|mesh|oit|png|ttff|one|expanded] [--png-dir D]
 //                          [--mesh-raw F] [--points-raw F]   (the anchor's own geometry, see below)
 //                          [--lighting auto|pixel|vertex] [--size WxH] [--gradient] [--no-subpixel-cull]
-//                          [--impostors auto|always|never]
+//                          [--impostors auto|always|never] [--flush-triangles N]
 // `--case ttff` is meant to run in a fresh process: it times context creation + shader
 // compilation + scene upload + the first frame, from the start of main().
 #include <time.h>
@@ -189,6 +189,7 @@ int g_width = 1024, g_height = 768;
 clearflow::render::Lighting g_lighting = clearflow::render::Lighting::kAuto;  // --lighting auto|pixel|vertex
 clearflow::render::RenderSettings::Impostors g_impostors = clearflow::render::RenderSettings::Impostors::kAuto;  // --impostors
 bool g_subpixel_cull = true;  // --no-subpixel-cull: draw every triangle (subpixel_cull.h), to measure it
+size_t g_flush_triangles = clearflow::render::RenderSettings{}.software_flush_triangles;  // --flush-triangles (0: one draw)
 bool g_gradient = false;  // --gradient: the default gradient background (what the server draws)
 int g_msaa = 0;  // the VTK anchors ran without MSAA; --case msaa measures 4x  // --size WxH (diagnostics: fill- vs vertex-bound)
 
@@ -199,6 +200,7 @@ RenderSettings Settings() {
   s.msaa_samples = g_msaa;
   s.lighting = g_lighting;
   s.subpixel_culling = g_subpixel_cull;
+  s.software_flush_triangles = g_flush_triangles;
   s.glyph_impostors = g_impostors;
   if (!g_gradient) s.background_top = s.background_bottom = {0.1f, 0.1f, 0.15f, 1};
   return s;
@@ -262,6 +264,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--points-raw") && i + 1 < argc) g_points_raw = argv[++i];
     else if (!std::strcmp(argv[i], "--gradient")) g_gradient = true;
     else if (!std::strcmp(argv[i], "--no-subpixel-cull")) g_subpixel_cull = false;
+    else if (!std::strcmp(argv[i], "--flush-triangles") && i + 1 < argc) g_flush_triangles = std::strtoul(argv[++i], nullptr, 10);
     else if (!std::strcmp(argv[i], "--impostors") && i + 1 < argc) {
       const std::string mode = argv[++i];
       using Impostors = clearflow::render::RenderSettings::Impostors;

@@ -256,6 +256,47 @@ struct Renderer::Impl {
     if (p.use_map) glBindBufferBase(GL_UNIFORM_BUFFER, 1, MapBuffer(p.map));
   }
 
+  // On a software rasterizer, draws go out in flushed chunks of about
+  // RenderSettings::software_flush_triangles triangles: llvmpipe bins a draw into a scene on the calling thread and rasterizes the scene on its own
+  // threads only at a flush, so a single large draw left those threads idle while it was binned,
+  // and the binning thread idle while they finished. With a glFlush after every ~16k triangles the
+  // threads rasterize one chunk while the next is binned, in the same order, so the same bytes.
+  // The anchor's 1M isosurface (230k triangles drawn after culling): 0.063-0.067 s per frame in one
+  // draw, 0.048-0.051 s in chunks of 15-30k (chunks of 8k no better; 2-core VM, 2026-12-16).
+  size_t flush_triangles = 0;  // this frame's chunk size; 0: no chunks
+  size_t unflushed = 0;        // triangles drawn since the last flush
+
+  void CountTowardsFlush(size_t triangles) {
+    unflushed += triangles;
+    if (unflushed >= flush_triangles) {
+      glFlush();
+      unflushed = 0;
+    }
+  }
+  // glDrawElements of `count` indices from index `first` of the bound element buffer; GL_LINES
+  // segments count as the two triangles the line geometry stage makes of each.
+  void DrawElements(GLenum mode, size_t count, size_t first = 0) {
+    const size_t per_primitive = mode == GL_LINES ? 2 : 3, triangles_per_primitive = mode == GL_LINES ? 2 : 1;
+    const size_t step =
+        flush_triangles > 0 ? std::max<size_t>(1, flush_triangles / triangles_per_primitive) * per_primitive : count;
+    for (size_t at = 0; at < count; at += step) {
+      const size_t n = std::min(step, count - at);
+      glDrawElements(mode, static_cast<GLsizei>(n), GL_UNSIGNED_INT, reinterpret_cast<const void*>((first + at) * sizeof(GLuint)));
+      if (flush_triangles > 0) CountTowardsFlush(n / per_primitive * triangles_per_primitive);
+    }
+  }
+  // Instances [base, base + count) of a glyph unit of `index_count` triangle indices.
+  void DrawInstances(GLsizei index_count, size_t count, size_t base) {
+    const size_t triangles = static_cast<size_t>(index_count) / 3;
+    const size_t step = flush_triangles > 0 ? std::max<size_t>(1, flush_triangles / std::max<size_t>(1, triangles)) : count;
+    for (size_t at = 0; at < count; at += step) {
+      const size_t n = std::min(step, count - at);
+      glDrawElementsInstancedBaseInstance(GL_TRIANGLES, index_count, GL_UNSIGNED_INT, nullptr, static_cast<GLsizei>(n),
+                                          static_cast<GLuint>(base + at));
+      if (flush_triangles > 0) CountTowardsFlush(n * triangles);
+    }
+  }
+
   std::vector<bool> subpixel_cull;  // per mesh, this frame: draw only the covering triangles
   std::vector<unsigned> covering;
   CullScratch cull_scratch;
@@ -271,7 +312,7 @@ struct Renderer::Impl {
     if (kept == 0) return;
     glNamedBufferSubData(m.cull_ibo, 0, static_cast<GLsizeiptr>(covering.size() * sizeof(unsigned)), covering.data());
     glVertexArrayElementBuffer(m.vao, m.cull_ibo);
-    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(covering.size()), GL_UNSIGNED_INT, nullptr);
+    DrawElements(GL_TRIANGLES, covering.size());
     glVertexArrayElementBuffer(m.vao, m.ibo);
   }
 
@@ -301,7 +342,7 @@ struct Renderer::Impl {
           DrawCoveringTriangles(m, proj * view, !transparent_pass);
           continue;
         }
-        glDrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr);
+        DrawElements(GL_TRIANGLES, static_cast<size_t>(m.index_count));
       }
     }
     if (!scene.lines.empty()) {
@@ -313,7 +354,7 @@ struct Renderer::Impl {
         SetPaint(line, l.paint);
         SetUniform(line, "u_width_px", 0.5f * l.width_px);
         glBindVertexArray(l.vao);
-        glDrawElements(GL_LINES, l.index_count, GL_UNSIGNED_INT, nullptr);
+        DrawElements(GL_LINES, static_cast<size_t>(l.index_count));
       }
     }
     if (!scene.glyphs.empty()) {
@@ -340,7 +381,7 @@ struct Renderer::Impl {
           glBindVertexArray(impostor ? g.impostor_vao[b] : g.vao[b]);
           const GLsizei index_count = units[static_cast<size_t>(impostor ? kImpostorUnit : g.unit)].index_count;
           if (transparent_pass || g.cells.empty()) {
-            glDrawElementsInstanced(GL_TRIANGLES, index_count, GL_UNSIGNED_INT, nullptr, g.count[b]);
+            DrawInstances(index_count, static_cast<size_t>(g.count[b]), 0);
             continue;
           }
           // Front to back by cell centre depth (view space looks down -z: larger z is nearer).
@@ -351,8 +392,7 @@ struct Renderer::Impl {
           std::sort(cell_order.begin(), cell_order.end(), std::greater<>());
           for (const auto& [z, c] : cell_order) {
             const GlyphDraw::Cell& cell = g.cells[c];
-            glDrawElementsInstancedBaseInstance(GL_TRIANGLES, index_count, GL_UNSIGNED_INT, nullptr, cell.count,
-                                                cell.first);
+            DrawInstances(index_count, static_cast<size_t>(cell.count), static_cast<size_t>(cell.first));
           }
         }
       }
@@ -471,6 +511,8 @@ absl::StatusOr<Frame> Renderer::Render(const PreparedScene& base, const Camera& 
                                e.mean_triangle_area * ppu * ppu <= kSubpixelCullMaxPixels);
   }
   im.culled_triangles = 0;
+  im.unflushed = 0;
+  im.flush_triangles = im.software ? s.software_flush_triangles : 0;
   im.impostors.clear();
   for (const GlyphDraw& g : scene.glyphs) {
     using Impostors = RenderSettings::Impostors;

@@ -58,6 +58,10 @@ struct RenderSettings {
   // Skip the triangles of large meshes that cover no pixel centre (subpixel_cull.h): the same
   // image, cheaper on a software rasterizer. Off only to measure it; not with MSAA.
   bool subpixel_culling = true;
+  // On a software rasterizer, draws go out in chunks of about this many triangles with a flush
+  // after each, so that its rasterizer threads work on one chunk while the next is binned
+  // (renderer.cc DrawElements); the same bytes. 0: one draw per object (to measure it).
+  size_t software_flush_triangles = 16384;
   // Near / far planes come from the scene bounds; objects behind the eye are clipped.
 };
 
