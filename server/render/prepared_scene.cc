@@ -238,7 +238,7 @@ absl::Status AddPolylines(size_t index, const Polylines& pl, PreparedSceneImpl& 
   return absl::OkStatus();
 }
 
-constexpr int kInstanceFloats = 23;  // pos 3, rotation columns 9, scale 3, colour 4, params 4
+constexpr int kInstanceFloats = kGlyphInstanceFloats;
 
 // Reorders the instance records (kInstanceFloats each, position first) by the cell of a
 // kCells^3 grid over their positions (counting sort, stable) and returns the non-empty cells.

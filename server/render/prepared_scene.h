@@ -56,6 +56,9 @@ struct LineDraw {
   Paint paint;
 };
 
+// Floats per glyph instance record: position 3, rotation columns 9, scale 3, colour 4, params 4.
+inline constexpr int kGlyphInstanceFloats = 23;
+
 struct GlyphDraw {
   GlyphKind kind = GlyphKind::kArrow;
   int unit = 0;  // index into the renderer's unit shapes (2 * kind + low_detail)

@@ -75,6 +75,11 @@ struct Renderer::Impl {
   bool software = false;  // a CPU rasterizer (Mesa llvmpipe / softpipe): no early depth test with depth writes
   GLuint bg_prog = 0, composite_prog = 0, edge_prog = 0;
   GLuint empty_vao = 0;
+  // Software rasterizers: impostor quads pulled from the instance buffer (shaders.h
+  // kGlyphPulledInstance), drawn from this index buffer of kPulledChunk quads (vertices 4k..4k+3).
+  static constexpr size_t kPulledChunk = 8192;
+  GLuint pulled_vao = 0, pulled_ibo = 0;
+  GLint storage_alignment = 256;  // GL_SHADER_STORAGE_BUFFER_OFFSET_ALIGNMENT
   std::array<GlyphUnit, kNumGlyphUnits> units{};
   std::map<MapKey, GLuint> map_buffers;  // colour maps as uniform blocks of 256 vec4
   std::vector<std::pair<float, unsigned>> cell_order;  // scratch: glyph cells by view depth
@@ -99,6 +104,8 @@ struct Renderer::Impl {
     }
     for (GLuint p : {bg_prog, composite_prog, edge_prog}) glDeleteProgram(p);
     glDeleteVertexArrays(1, &empty_vao);
+    glDeleteVertexArrays(1, &pulled_vao);
+    glDeleteBuffers(1, &pulled_ibo);
   }
 
   // Links the scene programs of one pass: "#version" + defines + the shared lighting snippet + the
@@ -131,10 +138,13 @@ struct Renderer::Impl {
     const std::string arrow = absl::StrFormat("#define ARROW_SHAFT %.9g\n#define ARROW_HEAD %.9g\n#define ARROW_NECK %.9g\n",
                                               kArrowShaftRadius, kArrowHeadRadius, kArrowNeck);
     for (int interpolated = 0; interpolated < 2; ++interpolated) {
-      const std::string defines = arrow + absl::StrFormat("#define INTERPOLATED_DEPTH %d\n", interpolated);
+      const std::string defines =
+          arrow + absl::StrFormat("#define INTERPOLATED_DEPTH %d\n#define PULLED %d\n#define INSTANCE_FLOATS %d\n",
+                                  interpolated, software ? 1 : 0, kGlyphInstanceFloats);
+      const char* instance = software ? shaders::kGlyphPulledInstance : shaders::kGlyphInstance;
       ASSIGN_OR_RETURN(impostor_prog[static_cast<size_t>(interpolated)][o],
                        LinkProgram(absl::StrCat("arrow impostor", interpolated ? " (interpolated depth" : " (ray-cast depth", pass, ")"),
-                                   source(defines + shaders::kGlyphInstance + shaders::kImpostorVertex, 0, 1, 0, false),
+                                   source(defines + instance + shaders::kImpostorVertex, 0, 1, 0, false),
                                    "", source(defines + shaders::kImpostorFragment, 0, 1, 0, true)));
     }
     ASSIGN_OR_RETURN(line_prog[o], LinkProgram(absl::StrCat("lit line", pass), source(shaders::kLineVertex, 0, 0, 0, false),
@@ -155,6 +165,19 @@ struct Renderer::Impl {
                      LinkProgram("oit composite", shaders::kFullscreenVertex, "", shaders::kCompositeFragment));
     ASSIGN_OR_RETURN(edge_prog, LinkProgram("silhouette", shaders::kFullscreenVertex, "", shaders::kEdgeFragment));
     glCreateVertexArrays(1, &empty_vao);
+    if (software) {
+      std::vector<GLuint> quads(kPulledChunk * 6);
+      for (GLuint k = 0; k < kPulledChunk; ++k) {
+        const GLuint v = 4 * k, q[6] = {v, v + 1, v + 2, v + 2, v + 1, v + 3};  // BuildImpostorQuad's order
+        std::copy(q, q + 6, quads.begin() + static_cast<std::ptrdiff_t>(6 * k));
+      }
+      glCreateBuffers(1, &pulled_ibo);
+      glNamedBufferStorage(pulled_ibo, static_cast<GLsizeiptr>(quads.size() * sizeof(GLuint)), quads.data(), 0);
+      glCreateVertexArrays(1, &pulled_vao);
+      glVertexArrayElementBuffer(pulled_vao, pulled_ibo);
+      glGetIntegerv(GL_SHADER_STORAGE_BUFFER_OFFSET_ALIGNMENT, &storage_alignment);
+      storage_alignment = std::max(storage_alignment, 4);
+    }
     for (int k = 0; k < kNumGlyphUnits; ++k) {
       const GlyphMesh mesh =
           k == kImpostorUnit ? BuildImpostorQuad() : BuildGlyphMesh(static_cast<GlyphKind>(k / 2), k % 2 == 1);
@@ -285,6 +308,24 @@ struct Renderer::Impl {
       if (flush_triangles > 0) CountTowardsFlush(n / per_primitive * triangles_per_primitive);
     }
   }
+  // Impostor quads of instances [first, first + count) of `instance_vbo`, pulled by the vertex stage
+  // (software rasterizers; `prog` is in use): per chunk of at most kPulledChunk, the chunk's part of
+  // the buffer bound as storage from an aligned offset, and the chunk's start in it as u_inst_base.
+  void DrawPulledImpostors(GLuint prog, GLuint instance_vbo, size_t first, size_t count) {
+    glBindVertexArray(pulled_vao);
+    const size_t step = flush_triangles > 0 ? std::clamp<size_t>(flush_triangles / 2, 1, kPulledChunk) : kPulledChunk;
+    constexpr size_t kRecord = kGlyphInstanceFloats * sizeof(float);
+    const size_t align = static_cast<size_t>(storage_alignment);
+    for (size_t at = 0; at < count; at += step) {
+      const size_t n = std::min(step, count - at);
+      const size_t byte = (first + at) * kRecord, from = byte / align * align;
+      glBindBufferRange(GL_SHADER_STORAGE_BUFFER, 0, instance_vbo, static_cast<GLintptr>(from),
+                        static_cast<GLsizeiptr>(byte - from + n * kRecord));
+      SetUniform(prog, "u_inst_base", static_cast<int>((byte - from) / sizeof(float)));
+      glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(n * 6), GL_UNSIGNED_INT, nullptr);
+      if (flush_triangles > 0) CountTowardsFlush(n * 2);
+    }
+  }
   // Instances [base, base + count) of a glyph unit of `index_count` triangle indices.
   void DrawInstances(GLsizei index_count, size_t count, size_t base) {
     const size_t triangles = static_cast<size_t>(index_count) / 3;
@@ -378,10 +419,15 @@ struct Renderer::Impl {
           // Glyphs are closed, outward-wound shapes: culling back faces halves triangle setup (an
           // impostor's quad faces the camera whichever way it winds).
           if (g.cull && !impostor) glEnable(GL_CULL_FACE); else glDisable(GL_CULL_FACE);
+          const bool pulled = impostor && software;
           glBindVertexArray(impostor ? g.impostor_vao[b] : g.vao[b]);
           const GLsizei index_count = units[static_cast<size_t>(impostor ? kImpostorUnit : g.unit)].index_count;
+          auto draw = [&](size_t first, size_t count) {
+            if (pulled) DrawPulledImpostors(prog, g.instance_vbo[b], first, count);
+            else DrawInstances(index_count, count, first);
+          };
           if (transparent_pass || g.cells.empty()) {
-            DrawInstances(index_count, static_cast<size_t>(g.count[b]), 0);
+            draw(0, static_cast<size_t>(g.count[b]));
             continue;
           }
           // Front to back by cell centre depth (view space looks down -z: larger z is nearer).
@@ -392,7 +438,7 @@ struct Renderer::Impl {
           std::sort(cell_order.begin(), cell_order.end(), std::greater<>());
           for (const auto& [z, c] : cell_order) {
             const GlyphDraw::Cell& cell = g.cells[c];
-            DrawInstances(index_count, static_cast<size_t>(cell.count), static_cast<size_t>(cell.first));
+            draw(static_cast<size_t>(cell.first), static_cast<size_t>(cell.count));
           }
         }
       }

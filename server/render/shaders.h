@@ -151,6 +151,34 @@ layout(location = 9) in vec4 i_params;
 uniform mat4 u_view;
 uniform mat4 u_proj;
 vec3 SafeScale(vec3 s) { return sign(s + 1e-30) * max(abs(s), vec3(1e-6)); }
+void LoadInstance() {}
+)";
+
+// The same inputs pulled from the instance buffer (bound as a storage buffer, renderer.cc
+// DrawPulledImpostors) by gl_VertexID: 4 vertices per instance, the quad corner in the low two bits
+// (the order of BuildImpostorQuad). Why: llvmpipe's instanced draws run its whole vertex pipeline
+// once per instance (a few vertices, an allocation and a setup pass each); a plain indexed draw of
+// all the quads shades them in wide batches.
+inline constexpr const char* kGlyphPulledInstance = R"(
+layout(std430, binding = 0) readonly buffer Instances { float u_inst[]; };
+uniform int u_inst_base;  // float index of the chunk's first instance in the bound range
+vec3 i_pos, i_rot0, i_rot1, i_rot2, i_scale, a_pos;
+vec4 i_color, i_params;
+uniform mat4 u_view;
+uniform mat4 u_proj;
+vec3 SafeScale(vec3 s) { return sign(s + 1e-30) * max(abs(s), vec3(1e-6)); }
+vec3 InstVec3(int o) { return vec3(u_inst[o], u_inst[o + 1], u_inst[o + 2]); }
+void LoadInstance() {
+  int o = u_inst_base + (gl_VertexID >> 2) * INSTANCE_FLOATS;
+  i_pos = InstVec3(o);
+  i_rot0 = InstVec3(o + 3);
+  i_rot1 = InstVec3(o + 6);
+  i_rot2 = InstVec3(o + 9);
+  i_scale = InstVec3(o + 12);
+  i_color = vec4(InstVec3(o + 15), u_inst[o + 18]);
+  i_params = vec4(InstVec3(o + 19), u_inst[o + 22]);
+  a_pos = vec3((gl_VertexID & 1) != 0 ? 1.0 : -1.0, (gl_VertexID & 2) != 0 ? 1.0 : -1.0, 0.0);
+}
 )";
 
 inline constexpr const char* kGlyphVertex = R"(
@@ -235,12 +263,15 @@ void main() {
 // the glyph lies behind the plane inside the sphere, so it projects onto the plane nearer the sphere
 // centre's projection than its own shadow, and the quad is convex: it covers the glyph.
 inline constexpr const char* kImpostorVertex = R"(
+#if !PULLED
 layout(location = 0) in vec3 a_pos;  // quad corner (+-1, +-1, 0)
+#endif
 uniform vec2 u_viewport;
 flat out vec3 v_base;          // view-space arrow base
 flat out vec3 v_ax0, v_ax1, v_ax2;  // rows of view -> unit-arrow coordinates
 flat out vec4 v_color;
 void main() {
+  LoadInstance();
   vec3 s = SafeScale(i_scale);
   mat3 vr = mat3(u_view) * mat3(i_rot0, i_rot1, i_rot2);  // unit-arrow axes in view space
   vec3 base = (u_view * vec4(i_pos, 1.0)).xyz;
@@ -254,15 +285,18 @@ void main() {
                                            : normalize(cross(e, abs(e.x) < 0.9 ? vec3(1, 0, 0) : vec3(0, 1, 0)));
   vec3 w = cross(e, u);
   float bound = sqrt(0.25 * dot(axis, axis) + radius * radius);
-  // In plane coordinates (u along the projected axis, w across) the shadow lies in squares of the
-  // shaft radius about the base and of the head radius about the neck, and the apex. A trapezoid
-  // holds them: the shaft's half-width at the base end, widening linearly to the head radius where
-  // the neck's square begins (a rectangle of the head radius when that is no smaller): ~25% fewer
-  // fragments than the rectangle for an arrow seen from the side.
+  // In plane coordinates (u along the projected axis, w across) the shadow lies in the shadows of
+  // the base disc (shaft radius) and of the head's disc at the neck, and the apex. A disc of radius
+  // r about the axis casts an ellipse r wide (along w) and r * k deep (along u), k = |axis . e|
+  // (the rotation is orthonormal), so within boxes of those sizes. A trapezoid holds them: the
+  // shaft's half-width at the base end, widening linearly to the head radius where the neck's box
+  // begins (a rectangle of the head radius when that is no smaller): ~25% fewer fragments than the
+  // rectangle for an arrow seen from the side, ~10% fewer again than with square boxes (k = 1).
   float shaft = radius * (ARROW_SHAFT / ARROW_HEAD);
+  float k = abs(dot(vr[2], e));
   float ub = -0.5 * lap, un = ub + ARROW_NECK * lap;
-  float ul = min(ub - shaft, un - radius), ur = max(0.5 * lap, un + radius);
-  float run = (un - radius) - ul;
+  float ul = min(ub - shaft * k, un - radius * k), ur = max(0.5 * lap, un + radius * k);
+  float run = (un - radius * k) - ul;
   float wb = shaft, wt = run > 0.0 ? shaft + (radius - shaft) * (ur - ul) / run : 2.0 * radius;
   if (wb + wt >= 2.0 * radius) wb = wt = radius;
   // A quarter pixel of slack against rounding where the quad's edge meets the shadow's.
