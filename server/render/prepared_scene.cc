@@ -246,8 +246,12 @@ constexpr int kInstanceFloats = kGlyphInstanceFloats;
 // back skips the shading of most hidden glyphs; drawing whole cells in view order gets most of a
 // per-frame sort's benefit (measured on the 100k-arrow bench: exact front-to-back 4.55 fps, random
 // order 3.9-4.2, back to front 3.4-3.7) without re-sorting or re-uploading anything per frame.
+// Grid size, same bench, 2026-12-16 (impostors, 2 runs each): 4^3 0.102 s per frame, 8^3 0.094-0.096,
+// 12^3 0.085-0.088, 16^3 0.087-0.092, 24^3 0.093, 32^3 0.100-0.104 (more draws; and one per-frame
+// index buffer in view order instead of a draw per cell was no faster at 16^3 and slower finer:
+// nearby arrows drawn together keep the rasterizer's tiles in cache).
 std::vector<GlyphDraw::Cell> SortIntoCells(std::vector<float>& data) {
-  constexpr int kCells = 8;
+  constexpr int kCells = 16;
   const size_t n = data.size() / kInstanceFloats;
   Bounds box;
   for (size_t i = 0; i < n; ++i) box.Add(Vec3f(data[i * kInstanceFloats], data[i * kInstanceFloats + 1], data[i * kInstanceFloats + 2]));
