@@ -280,10 +280,11 @@ struct Renderer::Impl {
   }
 
   // On a software rasterizer, draws go out in flushed chunks of about
-  // RenderSettings::software_flush_triangles triangles: llvmpipe bins a draw into a scene on the calling thread and rasterizes the scene on its own
-  // threads only at a flush, so a single large draw left those threads idle while it was binned,
-  // and the binning thread idle while they finished. With a glFlush after every ~16k triangles the
-  // threads rasterize one chunk while the next is binned, in the same order, so the same bytes.
+  // RenderSettings::software_flush_triangles triangles: llvmpipe bins a draw into a scene on the
+  // calling thread and rasterizes the scene on its own threads only at a flush, so a single large
+  // draw left those threads idle while it was binned, and the binning thread idle while they
+  // finished. With a glFlush after every ~16k triangles the threads rasterize one chunk while the
+  // next is binned, in the same order, so the same bytes.
   // The anchor's 1M isosurface (230k triangles drawn after culling): 0.063-0.067 s per frame in one
   // draw, 0.048-0.051 s in chunks of 15-30k (chunks of 8k no better; 2-core VM, 2026-12-16).
   size_t flush_triangles = 0;  // this frame's chunk size; 0: no chunks

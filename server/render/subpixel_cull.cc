@@ -15,15 +15,10 @@ namespace {
 constexpr uint32_t kKeep = 0xffffffffu;  // pixel[] marks (a pixel index is below width * height)
 constexpr uint32_t kDrop = 0xfffffffeu;
 // Triangles whose box holds up to (1 + kMaxExtra)^2 centres are tested centre by centre (dropped
-// when they may cover none; in the hidden test, occluders and candidates); pixel[] then holds the
-// first centre's index and box[] the extra centres per axis and which centres the triangle may
-// cover (BoxBits). Larger ones are kept.
+// when they may cover none; in the hidden test, occluders and candidates): pixel[] then holds the
+// box's first centre and may_cover[] one bit per centre of the box (bit j * 3 + i for the centre
+// i right of and j above the first) that the triangle may cover. Larger ones are kept.
 constexpr int kMaxExtra = 2;  // larger boxes: no more culled on the 1M isosurface
-// box[] layout: extra centres along x (2 bits), along y (2 bits), then one bit per centre
-// (j * 3 + i) that the triangle may cover.
-constexpr uint16_t BoxBits(int ex, int ey, unsigned may_cover) {
-  return static_cast<uint16_t>(static_cast<unsigned>(ex) | static_cast<unsigned>(ey) << 2 | may_cover << 4);
-}
 constexpr uint32_t kNoBound = 0x7f800000u;  // +inf as float bits: no occluder
 constexpr float kBehind = -1e30f;  // window x of a vertex on or behind the eye plane
 // A centre is surely covered when it lies this far (px) inside every edge: llvmpipe snaps vertices
@@ -89,7 +84,7 @@ struct Pointers {
   const Eigen::Vector3f* window;
   const std::array<unsigned, 3>* triangles;
   uint32_t* pixel;
-  uint16_t* box;
+  uint16_t* may_cover;
   float* near_depth;
   uint32_t* bound;
 };
@@ -99,14 +94,14 @@ struct Viewport {
 };
 constexpr float kSlack = 1.0f / 64;  // box widening: a centre on the box's edge counts as inside
 
-// Sets pixel[t] for the triangles in [begin, end), and for those tested centre by centre box[t],
-// and, if drop_hidden, near_depth[t] and the bound of the centres each surely covers.
+// Sets pixel[t] for the triangles in [begin, end) and, if drop_hidden, for those tested centre by
+// centre may_cover[t], near_depth[t] and the bound of the centres each surely covers.
 void ClassifyTriangles(const Pointers p, const Viewport vp, const bool drop_hidden, const size_t begin,
                        const size_t end) {
   const Eigen::Vector3f* const __restrict wv = p.window;
   const std::array<unsigned, 3>* const __restrict tris = p.triangles;
   uint32_t* const __restrict pix = p.pixel;
-  uint16_t* const __restrict box = p.box;
+  uint16_t* const __restrict may_cover = p.may_cover;
   float* const __restrict near_depth = p.near_depth;
   uint32_t* const bound = p.bound;  // shared between parts (LowerBound)
   const int width = vp.width;
@@ -156,7 +151,7 @@ void ClassifyTriangles(const Pointers p, const Viewport vp, const bool drop_hidd
     }
     const uint32_t at = static_cast<uint32_t>(cy) * static_cast<uint32_t>(width) + static_cast<uint32_t>(cx);
     pix[t] = at;
-    box[t] = BoxBits(ex, ey, may);
+    may_cover[t] = static_cast<uint16_t>(may);
     near_depth[t] = z_near;
     const uint32_t far_bits = std::bit_cast<uint32_t>(z_far);
     for (unsigned m = surely; m != 0; m &= m - 1) {
@@ -171,7 +166,7 @@ void ClassifyTriangles(const Pointers p, const Viewport vp, const bool drop_hidd
 size_t CompactKept(const Pointers p, const int width, const size_t begin, const size_t end, unsigned* const out_idx) {
   const std::array<unsigned, 3>* const __restrict tris = p.triangles;
   const uint32_t* const __restrict pix = p.pixel;
-  const uint16_t* const __restrict box = p.box;
+  const uint16_t* const __restrict may_cover = p.may_cover;
   const float* const __restrict near_depth = p.near_depth;
   const uint32_t* const __restrict bound = p.bound;
   size_t out = 0;
@@ -180,7 +175,7 @@ size_t CompactKept(const Pointers p, const int width, const size_t begin, const 
     bool keep = at == kKeep;
     if (!keep && at != kDrop) {  // hidden only if behind the bound at every centre it may cover
       const float z = near_depth[t] - kDepthMargin;
-      for (unsigned m = box[t] >> 4u; m != 0 && !keep; m &= m - 1) {
+      for (unsigned m = may_cover[t]; m != 0 && !keep; m &= m - 1) {
         const int bit = std::countr_zero(m);
         // A bound of +inf (no occluder) keeps the triangle.
         keep = !(z > std::bit_cast<float>(bound[at + static_cast<uint32_t>(bit / 3 * width + bit % 3)]));
@@ -234,19 +229,18 @@ size_t KeepCoveringTriangles(const Eigen::Matrix4f& view_proj, int width, int he
   const float max_x = static_cast<float>(width - 1), max_y = static_cast<float>(height - 1);
   const size_t nt = triangles.size();
   scratch.pixel.resize(nt);
-  scratch.box.resize(nt);
   if (drop_hidden) {
     scratch.near_depth.resize(nt);
+    scratch.may_cover.resize(nt);
     scratch.bound.assign(static_cast<size_t>(width) * static_cast<size_t>(height), kNoBound);
   }
-  // The passes below read these through local copies of the pointers: the lambdas' captures are
-  // references, and a store through one array made the compiler reload
-  // every captured pointer after it, ~2 loads per access.
-  const Pointers ptr{win.data(), triangles.data(), scratch.pixel.data(), scratch.box.data(),
+  // The passes below run in functions of their own on copies of these pointers (the lambdas
+  // capture by reference, and the compiler reloaded captured pointers after stores: ~4% of the pass).
+  const Pointers ptr{win.data(), triangles.data(), scratch.pixel.data(), scratch.may_cover.data(),
                      scratch.near_depth.data(), scratch.bound.data()};
   const Viewport vp{width, max_x, max_y};
-  // Classify every triangle: no centre (drop), a small box (its first centre and extent; an
-  // occluder of the centres it surely covers), or keep.
+  // Classify every triangle: no centre it may cover (drop), a small box (its first centre and the
+  // centres it may cover; an occluder of those it surely covers), or keep.
   const int parts = parts_for(nt);
   RunParts(parts, [&, ptr, vp, drop_hidden](int part) {
     const auto [begin, end] = slice(nt, part, parts);

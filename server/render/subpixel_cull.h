@@ -42,7 +42,7 @@ inline constexpr double kSubpixelCullMaxPixels = 2.0;
 struct CullScratch {
   std::vector<Eigen::Vector3f> window;  // per vertex: x, y (pixel centres on integers), depth in [0, 1]
   std::vector<uint32_t> pixel;          // per triangle: its box of centres, or a keep / drop mark
-  std::vector<uint16_t> box;            // per small triangle: its box's extra centres, which it may cover
+  std::vector<uint16_t> may_cover;      // per small triangle: which centres of its box it may cover
   std::vector<float> near_depth;        // per small triangle: its nearest vertex depth
   std::vector<uint32_t> bound;          // per pixel: occluder depth bound (float bits), opaque only
 };
