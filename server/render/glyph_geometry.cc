@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "Eigen/Geometry"
+#include "common/math/curve_frames.h"
 
 namespace clearflow::render {
 namespace {
@@ -249,22 +250,13 @@ void AppendTube(const std::vector<Vec3f>& line, const std::vector<float>& scalar
   if (n < 2) return;
   sides = std::max(sides, 3);
   const unsigned base = static_cast<unsigned>(positions.size());
-  auto tangent = [&](size_t i) {
-    const Vec3f d = line[std::min(i + 1, n - 1)] - line[i == 0 ? 0 : i - 1];
-    return d.squaredNorm() > 0 ? Vec3f(d.normalized()) : Vec3f(Vec3f::UnitZ());
-  };
-  Vec3f t = tangent(0);
-  Vec3f normal = t.unitOrthogonal();
+  const std::vector<Vec3f> tangents = math::PolylineTangents(line);
+  const std::vector<Vec3f> frame = math::TransportedNormals(line);
   for (size_t i = 0; i < n; ++i) {
-    const Vec3f t_new = tangent(i);
-    // Parallel transport: rotate the frame by the rotation taking the old tangent to the new.
-    normal = Eigen::Quaternionf::FromTwoVectors(t, t_new) * normal;
-    normal = (normal - normal.dot(t_new) * t_new).normalized();
-    t = t_new;
-    const Vec3f binormal = t.cross(normal);
+    const Vec3f binormal = tangents[i].cross(frame[i]);
     for (int k = 0; k < sides; ++k) {
       const float a = 2 * kPi * static_cast<float>(k) / static_cast<float>(sides);
-      const Vec3f dir = std::cos(a) * normal + std::sin(a) * binormal;
+      const Vec3f dir = std::cos(a) * frame[i] + std::sin(a) * binormal;
       positions.push_back(line[i] + radius * dir);
       normals.push_back(dir);
       scalars_out.push_back(scalars.empty() ? 0.0f : scalars[i]);
@@ -277,6 +269,36 @@ void AppendTube(const std::vector<Vec3f>& line, const std::vector<float>& scalar
       triangles.push_back({a, b, a + s});
       triangles.push_back({b, b + s, a + s});
     }
+  }
+}
+
+void AppendRibbon(const std::vector<Vec3f>& line, const std::vector<Vec3f>& normals, const std::vector<float>& scalars,
+                  float width, std::vector<Vec3f>& positions, std::vector<Vec3f>& normals_out,
+                  std::vector<float>& scalars_out, std::vector<std::array<unsigned, 3>>& triangles) {
+  const size_t n = line.size();
+  if (n < 2) return;
+  const unsigned base = static_cast<unsigned>(positions.size());
+  const std::vector<Vec3f> tangents = math::PolylineTangents(line);
+  const std::vector<Vec3f> frame = normals.size() == n ? std::vector<Vec3f>() : math::TransportedNormals(line);
+  Vec3f previous = Vec3f::Zero();
+  for (size_t i = 0; i < n; ++i) {
+    const Vec3f& t = tangents[i];
+    Vec3f normal = frame.empty() ? Vec3f(normals[i] - normals[i].dot(t) * t) : frame[i];
+    // A given normal along the curve (or zero) says nothing: keep the previous one's direction.
+    if (normal.squaredNorm() < 1e-12f) normal = previous.squaredNorm() > 0 ? previous : t.unitOrthogonal();
+    normal = (normal - normal.dot(t) * t).normalized();
+    previous = normal;
+    const Vec3f across = 0.5f * width * t.cross(normal);
+    for (const float side : {-1.0f, 1.0f}) {
+      positions.push_back(line[i] + side * across);
+      normals_out.push_back(normal);
+      scalars_out.push_back(scalars.empty() ? 0.0f : scalars[i]);
+    }
+  }
+  for (unsigned i = 0; i + 1 < n; ++i) {
+    const unsigned a = base + 2 * i;
+    triangles.push_back({a, a + 1, a + 2});
+    triangles.push_back({a + 1, a + 3, a + 2});
   }
 }
 

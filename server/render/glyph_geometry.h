@@ -55,6 +55,13 @@ inline constexpr double kImpostorMaxPixels = 24.0;  // mean arrow length on scre
 std::vector<Vec3f> SmoothNormals(const std::vector<Vec3f>& positions,
                                  const std::vector<std::array<unsigned, 3>>& triangles);
 
+// Band `width` wide along a polyline, across the given per-vertex normals (made perpendicular to
+// the tangent; rotation-minimizing ones when `normals` is empty), two vertices per polyline vertex
+// whose shading normal is the band's. Appends to the outputs as AppendTube does.
+void AppendRibbon(const std::vector<Vec3f>& line, const std::vector<Vec3f>& normals, const std::vector<float>& scalars,
+                  float width, std::vector<Vec3f>& positions, std::vector<Vec3f>& normals_out,
+                  std::vector<float>& scalars_out, std::vector<std::array<unsigned, 3>>& triangles);
+
 // Tube around a polyline with rotation-minimizing (parallel transport) frames, so it does not
 // twist; one ring of `sides` vertices per polyline vertex. Appends to the outputs; scalars_out
 // gets `scalar` values per ring (or 0 when `scalars` is empty).

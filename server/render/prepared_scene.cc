@@ -158,6 +158,11 @@ absl::Status AddPolylines(size_t index, const Polylines& pl, PreparedSceneImpl& 
     return absl::InvalidArgumentError(absl::StrFormat("%s: width must be finite and > 0, got %g", label, pl.width));
   }
   RETURN_IF_ERROR(CheckRange(label, pl.coloring.range_min, pl.coloring.range_max));
+  const bool ribbon = pl.style == LineStyle::kRibbon;
+  if (ribbon && !pl.normals.empty() && pl.normals.size() != pl.lines.size()) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("%s: %d normal arrays for %d lines (must be 0 or equal)", label, pl.normals.size(), pl.lines.size()));
+  }
   size_t total = 0;
   for (size_t l = 0; l < pl.lines.size(); ++l) {
     const auto& line = pl.lines[l];
@@ -165,6 +170,18 @@ absl::Status AddPolylines(size_t index, const Polylines& pl, PreparedSceneImpl& 
     if (!pl.scalars.empty() && pl.scalars[l].size() != line.size()) {
       return absl::InvalidArgumentError(absl::StrFormat("%s: line %d has %d vertices but %d scalars", label, l,
                                                         line.size(), pl.scalars[l].size()));
+    }
+    if (ribbon && !pl.normals.empty()) {
+      if (pl.normals[l].size() != line.size()) {
+        return absl::InvalidArgumentError(absl::StrFormat("%s: line %d has %d vertices but %d normals", label, l,
+                                                          line.size(), pl.normals[l].size()));
+      }
+      for (size_t i = 0; i < line.size(); ++i) {
+        if (!Finite(pl.normals[l][i])) {
+          return absl::InvalidArgumentError(
+              absl::StrFormat("%s: line %d vertex %d normal is not finite (NaN or Inf)", label, l, i));
+        }
+      }
     }
     for (size_t i = 0; i < line.size(); ++i) {
       if (!Finite(line[i])) {
@@ -176,7 +193,9 @@ absl::Status AddPolylines(size_t index, const Polylines& pl, PreparedSceneImpl& 
     }
   }
   const int sides = std::clamp(pl.tube_sides, 3, 64);
-  const size_t limit = pl.style == LineStyle::kTube ? kMaxVertices / static_cast<size_t>(sides) : kMaxVertices;
+  const size_t limit = pl.style == LineStyle::kTube ? kMaxVertices / static_cast<size_t>(sides)
+                       : ribbon                     ? kMaxVertices / 2
+                                                    : kMaxVertices;
   if (total > limit) {
     return absl::InvalidArgumentError(absl::StrFormat("%s: %d vertices exceed the limit of %d", label, total, limit));
   }
@@ -196,6 +215,20 @@ absl::Status AddPolylines(size_t index, const Polylines& pl, PreparedSceneImpl& 
     // The tube's normal turns by 360 / sides degrees across one triangle: per-vertex lighting
     // would show however thin the tube is (as for glyphs), so tubes stay lit per pixel.
     out.meshes.back().extent.vertex_lighting_ok = false;
+    triangles += tris.size();
+    return absl::OkStatus();
+  }
+  if (ribbon) {  // a two-sided band: the mesh shading, lit per pixel or per vertex as any mesh
+    std::vector<Vec3f> pos, nrm;
+    std::vector<float> sc;
+    std::vector<std::array<unsigned, 3>> tris;
+    for (size_t l = 0; l < pl.lines.size(); ++l) {
+      AppendRibbon(pl.lines[l], pl.normals.empty() ? std::vector<Vec3f>{} : pl.normals[l],
+                   has_scalars ? pl.scalars[l] : std::vector<float>{}, pl.width, pos, nrm, sc, tris);
+    }
+    if (tris.empty()) return absl::OkStatus();
+    for (const Vec3f& p : pos) bounds.Add(p);
+    out.meshes.push_back(UploadMesh(pos, nrm, sc, tris, paint));
     triangles += tris.size();
     return absl::OkStatus();
   }

@@ -512,7 +512,11 @@ absl::StatusOr<Frame> Renderer::Render(const PreparedScene& base, const Camera& 
     zmin = std::min(zmin, d);
     zmax = std::max(zmax, d);
   }
-  const float span = std::max(zmax - zmin, 1e-6f * std::max(1.0f, std::abs(zmax)));
+  // A flat scene seen face-on (a slice, a reformed surface, a band) has no depth extent: the
+  // planes then keep 1% of the scene's size between them (with 1e-6 of the distance the near and
+  // far planes rounded onto the geometry and clipped all of it).
+  const float diagonal = (scene.bounds_max() - scene.bounds_min()).norm();
+  const float span = std::max({zmax - zmin, 0.01f * diagonal, 1e-6f * std::max(1.0f, std::abs(zmax))});
   float z_near, z_far;
   if (cam.projection == Projection::kPerspective) {
     z_far = std::max(zmax + 0.02f * span, 1e-4f);
@@ -691,7 +695,7 @@ std::pair<Vec3f, Vec3f> SceneBounds(const Scene& scene) {
   };
   for (const auto& m : scene.meshes) for (const auto& p : m.positions) add(p, 0);
   for (const auto& pl : scene.polylines) {
-    const float pad = pl.style == LineStyle::kTube ? 0.5f * pl.width : 0.0f;
+    const float pad = pl.style == LineStyle::kLitLine ? 0.0f : 0.5f * pl.width;
     for (const auto& l : pl.lines) for (const auto& p : l) add(p, pad);
   }
   for (const auto& g : scene.glyphs) {

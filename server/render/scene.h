@@ -42,6 +42,7 @@ struct TriangleMesh {
 enum class LineStyle {
   kLitLine,  // screen-space band `width` pixels wide, illuminated-lines shading (tangent based)
   kTube,     // world-space tube of radius `width / 2`, Blinn-Phong shaded
+  kRibbon,   // world-space band `width` wide across `normals` (two-sided Blinn-Phong): stream ribbons
 };
 
 // One or more polylines (each a vertex list; consecutive vertices are joined).
@@ -52,7 +53,10 @@ struct Polylines {
   std::vector<std::vector<float>> scalars;
   Coloring coloring;  // coloring.scalars is ignored here: use `scalars`
   LineStyle style = LineStyle::kTube;
-  float width = 0.02f;  // pixels for kLitLine, world units (diameter) for kTube
+  float width = 0.02f;  // pixels for kLitLine, world units (diameter / band width) for kTube / kRibbon
+  // kRibbon: per-vertex surface normals, one vector per line (same lengths as `lines`; each made
+  // perpendicular to the curve), e.g. math::StreamRibbonNormals; empty: rotation-minimizing ones.
+  std::vector<std::vector<Vec3f>> normals;
   int tube_sides = 8;
   float opacity = 1.0f;
 };
