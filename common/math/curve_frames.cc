@@ -42,11 +42,14 @@ std::vector<Vec3f> StreamRibbonNormals(std::span<const Vec3f> line, std::span<co
   if (velocity.size() != n || vorticity.size() != n || n < 2) return normals;
   const std::vector<Vec3f> tangents = PolylineTangents(line);
   float top_speed = 0;
-  for (const Vec3f& u : velocity) top_speed = std::max(top_speed, u.norm());
+  for (const Vec3f& u : velocity) {
+    if (u.allFinite()) top_speed = std::max(top_speed, u.norm());
+  }
   // Turning rate per unit arc length at each vertex.
   auto rate = [&](size_t i) {
     const float speed = velocity[i].norm();
-    return speed > 1e-12f * top_speed && speed > 0 ? 0.5f * vorticity[i].dot(tangents[i]) / speed : 0.0f;
+    const float r = speed > 1e-12f * top_speed && speed > 0 ? 0.5f * vorticity[i].dot(tangents[i]) / speed : 0.0f;
+    return std::isfinite(r) ? r : 0.0f;  // a NaN sample (masked cell) adds no turn
   };
   double theta = 0;  // double: thousands of steps add up
   float previous = rate(0);

@@ -26,7 +26,8 @@ std::vector<Vec3f> TransportedNormals(std::span<const Vec3f> line, const Vec3f& 
 // Stream-ribbon normals: the transported normals turned about the tangent by
 // theta(s) = integral of (omega . t) / (2 |u|) ds (a fluid element spins about t at half the
 // streamwise vorticity; per unit arc length divide by the speed), trapezoidal between vertices;
-// where the speed is below 1e-12 of the curve's largest the element is taken as not spinning.
+// where the speed is below 1e-12 of the curve's largest, or a sample is not finite, the element
+// is taken as not spinning.
 // `velocity` and `vorticity` hold one vector per vertex (else the transported normals).
 std::vector<Vec3f> StreamRibbonNormals(std::span<const Vec3f> line, std::span<const Vec3f> velocity,
                                        std::span<const Vec3f> vorticity);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "common/math/curve_frames.h"
 #include "common/status/status_macros.h"
 #include "server/render/renderer.h"
 
@@ -47,6 +48,17 @@ absl::StatusOr<std::vector<float>> PointScalars(const SessionObject& object,
     }
   }
   return out;
+}
+
+// A 3-component point array of `g` named `name`, or null.
+const mesh::DataArray* Vector3Array(const mesh::PolyData& g, std::string_view name) {
+  const mesh::DataArray* a = g.FindPointArray(name);
+  return a != nullptr && a->components == 3 && a->values.size() == 3 * g.points.size() ? a : nullptr;
+}
+
+Eigen::Vector3f VectorAt(const mesh::DataArray& a, int64_t point) {
+  const size_t o = 3 * size_t(point);
+  return Eigen::Vector3f(a.values[o], a.values[o + 1], a.values[o + 2]);
 }
 
 }  // namespace
@@ -145,20 +157,42 @@ absl::StatusOr<render::Scene> BuildScene(SessionStore& sessions, const std::stri
     if (g.NumLines() > 0) {
       render::Polylines lines;
       lines.name = object.name;
-      const bool tube = item.line_style() != v1::LINE_STYLE_LINE;
-      lines.style = tube ? render::LineStyle::kTube : render::LineStyle::kLitLine;
-      lines.width =
-          item.line_width() > 0 ? float(item.line_width()) : (tube ? scene_size / 300.0f : 2.0f);
+      const v1::LineStyle style = item.line_style();
+      if (style != v1::LINE_STYLE_UNSPECIFIED && style != v1::LINE_STYLE_TUBE && style != v1::LINE_STYLE_LINE &&
+          style != v1::LINE_STYLE_RIBBON)
+        return absl::InvalidArgumentError(absl::StrCat("items[", i, "].line_style ", int(style),
+                                                       " is not one of TUBE (1), LINE (2), RIBBON (3)"));
+      const bool ribbon = style == v1::LINE_STYLE_RIBBON, lit_line = style == v1::LINE_STYLE_LINE;
+      lines.style = ribbon ? render::LineStyle::kRibbon : lit_line ? render::LineStyle::kLitLine : render::LineStyle::kTube;
+      lines.width = item.line_width() > 0 ? float(item.line_width())
+                    : ribbon              ? scene_size / 60.0f
+                    : lit_line            ? 2.0f
+                                          : scene_size / 300.0f;
+      // Ribbons: twisted with the flow when the curves carry velocity and vorticity, else across
+      // their normals array, else (no normals) rotation-minimizing.
+      const mesh::DataArray* velocity = ribbon ? Vector3Array(g, "velocity") : nullptr;
+      const mesh::DataArray* vorticity = ribbon ? Vector3Array(g, "vorticity") : nullptr;
+      const mesh::DataArray* given_normals = ribbon ? Vector3Array(g, "normals") : nullptr;
       for (int64_t l = 0; l < g.NumLines(); ++l) {
         const int64_t b = g.line_offsets[size_t(l)], e = g.line_offsets[size_t(l) + 1];
         if (e - b < 2) continue;  // an empty curve (seed outside the domain) draws nothing
-        std::vector<Eigen::Vector3f> line;
+        std::vector<Eigen::Vector3f> line, line_velocity, line_vorticity, line_normals;
         std::vector<float> line_scalars;
         for (int64_t k = b; k < e; ++k) {
           const int64_t p = g.line_connectivity[size_t(k)];
           line.push_back(g.points[size_t(p)]);
           if (!scalars.empty()) line_scalars.push_back(scalars[size_t(p)]);
+          if (velocity && vorticity) {
+            line_velocity.push_back(VectorAt(*velocity, p));
+            line_vorticity.push_back(VectorAt(*vorticity, p));
+          } else if (given_normals) {
+            line_normals.push_back(VectorAt(*given_normals, p));
+          }
         }
+        if (velocity && vorticity)
+          lines.normals.push_back(math::StreamRibbonNormals(line, line_velocity, line_vorticity));
+        else if (given_normals)
+          lines.normals.push_back(std::move(line_normals));
         lines.lines.push_back(std::move(line));
         if (!scalars.empty()) lines.scalars.push_back(std::move(line_scalars));
       }

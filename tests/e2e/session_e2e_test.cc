@@ -100,6 +100,43 @@ TEST_F(SessionE2eTest, RenderWritesPngShowingTheObject) {
   ASSERT_EQ(out.at("picks").size(), 1u);
 }
 
+// Stream ribbons: streamlines of the ABC flow sampled with their vorticity render as bands
+// (wider than the default tubes, so more of the image is covered); `--ribbons` and `--lines` exclude
+// each other.
+TEST_F(SessionE2eTest, RibbonsDrawStreamlinesAsBands) {
+  const std::string s = NewSession();
+  const std::string lines =
+      CliJson({"streamlines", "builtin/abc", "--seeds", (dir_ / "seeds.csv").string(), "--step", "0.05",
+               "--max-steps", "200", "--attribute", "vorticity", "--session", s})
+          .at("object");
+  auto covered = [&](const std::string& png_path) {
+    std::ifstream in(png_path, std::ios::binary);
+    std::vector<std::uint8_t> png((std::istreambuf_iterator<char>(in)), {});
+    auto image = render::DecodePng(png);
+    EXPECT_TRUE(image.ok()) << image.status();
+    int n = 0;
+    if (!image.ok()) return n;
+    for (int y = 0; y < image->height; ++y)
+      for (int x = 0; x < image->width; ++x) {
+        const std::uint8_t* p = image->Pixel(x, y);
+        n += std::max({p[0], p[1], p[2]}) - std::min({p[0], p[1], p[2]}) > 60;
+      }
+    return n;
+  };
+  CommandResult r = Cli({"render", "--session", s, "--item", lines + ":speed:YlOrRd", "--ribbons", "--width", "320",
+                         "--height", "240", "--out", Path("ribbons.png")});
+  if (r.exit_code == 1 && r.err.find("UNAVAILABLE") != std::string::npos)
+    GTEST_SKIP() << "server has no EGL renderer: " << r.err;
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = Cli({"render", "--session", s, "--item", lines + ":speed:YlOrRd", "--width", "320", "--height", "240", "--out",
+           Path("tubes.png")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_GT(covered(Path("ribbons.png")), 2 * covered(Path("tubes.png")));
+  r = Cli({"render", "--session", s, "--item", lines, "--ribbons", "--lines", "--out", Path("x.png")});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("excludes"), std::string::npos) << r.err;
+}
+
 TEST_F(SessionE2eTest, BadRenderRequestsNameTheField) {
   const std::string s = NewSession();
   const std::string lines = Streamlines(s);

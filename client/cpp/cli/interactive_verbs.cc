@@ -31,7 +31,7 @@ struct InteractiveOptions {
   double azimuth = 30, azimuth_step = 10, elevation = 25, zoom = 1;
   double rate_hz = 0;  // 0 = send as fast as possible
   uint32_t width = 1024, height = 768;
-  bool silhouettes = false, lines = false, legend = false;
+  bool silhouettes = false, lines = false, ribbons = false, legend = false;
   std::string out_dir;
   std::string steps;  // script of changes, one request a line
 };
@@ -248,6 +248,7 @@ absl::StatusOr<std::vector<v1::InteractRequest>> ReadSteps(
       for (v1::RenderItem& item : ScriptItems(fixed, st)) {
         item.set_legend(o.legend && !item.color_by().empty());
         if (o.lines) item.set_line_style(v1::LINE_STYLE_LINE);
+        if (o.ribbons) item.set_line_style(v1::LINE_STYLE_RIBBON);
         *request.add_items() = item;
       }
     *request.mutable_camera() = st.camera;
@@ -277,6 +278,7 @@ int RunInteractive(CliContext& c, const InteractiveOptions& o) {
     auto item = ParseRenderItem(spec, o.legend);
     if (!item.ok()) return Fail(item.status());
     if (o.lines) item->set_line_style(v1::LINE_STYLE_LINE);
+    if (o.ribbons) item->set_line_style(v1::LINE_STYLE_RIBBON);
     fixed.push_back(*item);
   }
   std::vector<v1::InteractRequest> requests;
@@ -447,6 +449,9 @@ void AddInteractiveVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs)
     command->add_option("--height", o->height, "pixels")->capture_default_str();
     command->add_flag("--silhouettes", o->silhouettes, "draw contour edges");
     command->add_flag("--lines", o->lines, "draw curves as illuminated lines");
+    command->add_flag("--ribbons", o->ribbons,
+                      "draw curves as stream ribbons (twisted by the flow when they carry velocity and vorticity)")
+        ->excludes("--lines");
     command->add_flag("--legend", o->legend, "colour legend for each coloured item");
     command->add_option("--out-dir", o->out_dir, "write frame_0001.png ... here");
     command->add_option(

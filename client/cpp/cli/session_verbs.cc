@@ -37,7 +37,7 @@ struct RenderOptions {
   std::string session;
   std::vector<std::string> items;
   double azimuth = 30, elevation = 25, zoom = 1;
-  bool orthographic = false, silhouettes = false, legend = false, lines = false;
+  bool orthographic = false, silhouettes = false, legend = false, lines = false, ribbons = false;
   uint32_t width = 1024, height = 768;
   std::vector<std::string> picks;
   std::string out;
@@ -50,6 +50,7 @@ int RunRender(CliContext& c, const RenderOptions& o) {
     auto item = ParseRenderItem(spec, o.legend);
     if (!item.ok()) return Fail(item.status());
     if (o.lines) item->set_line_style(v1::LINE_STYLE_LINE);
+    if (o.ribbons) item->set_line_style(v1::LINE_STYLE_RIBBON);
     *request.add_items() = *item;
   }
   request.mutable_camera()->set_azimuth_deg(o.azimuth);
@@ -205,6 +206,9 @@ void AddSessionVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs) {
     command->add_flag("--silhouettes", o->silhouettes, "draw contour edges");
     command->add_flag("--legend", o->legend, "colour legend for each coloured item");
     command->add_flag("--lines", o->lines, "draw curves as illuminated lines instead of tubes");
+    command->add_flag("--ribbons", o->ribbons,
+                      "draw curves as stream ribbons (twisted by the flow when they carry velocity and vorticity)")
+        ->excludes("--lines");
     command->add_option("--width", o->width, "pixels")->capture_default_str();
     command->add_option("--height", o->height, "pixels")->capture_default_str();
     command->add_option("--pick", o->picks, "X,Y pixel to turn into a 3D point (repeatable)");

@@ -11,7 +11,7 @@ _STEP_UNITS = {"time": pb.STEP_UNIT_TIME, "length": pb.STEP_UNIT_LENGTH}
 _DIRECTIONS = {"forward": pb.DIRECTION_FORWARD, "backward": pb.DIRECTION_BACKWARD,
                "both": pb.DIRECTION_BOTH}
 _FRONTS = {"arc_length": pb.FRONT_ADVANCE_ARC_LENGTH, "time": pb.FRONT_ADVANCE_TIME}
-_LINE_STYLES = {"tube": pb.LINE_STYLE_TUBE, "line": pb.LINE_STYLE_LINE}
+_LINE_STYLES = {"tube": pb.LINE_STYLE_TUBE, "line": pb.LINE_STYLE_LINE, "ribbon": pb.LINE_STYLE_RIBBON}
 
 Point = Tuple[float, float, float]
 

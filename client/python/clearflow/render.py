@@ -19,9 +19,11 @@ class RenderItem:
     color_by: point array to colour by (first component, or magnitude for vectors); "" = flat.
     color_map: a ColorBrewer name (COLOR_MAPS); "" = the server default.
     opacity: in (0, 1]; 1 = opaque.
-    line_style: "tube" (shaded tubes, line_width = diameter in world units) or "line"
-        (illuminated lines, line_width in pixels).
-    line_width: 0 = automatic (1/200 of the scene size, or 2 px).
+    line_style: "tube" (shaded tubes, line_width = diameter in world units), "line"
+        (illuminated lines, line_width in pixels) or "ribbon" (stream ribbons, line_width =
+        band width in world units; twisted by the flow's rotation when the curves were computed
+        with attributes=["vorticity"]).
+    line_width: 0 = automatic (tubes 1/300 of the scene size, ribbons 1/60, lines 2 px).
     range: (min, max) of the colour map in the array's units; None = the data range.
     legend: draw a colour legend for this item.
     color: flat RGB in [0, 1] when color_by is empty.
