@@ -63,6 +63,11 @@ lines_obj="$(cf --json streamlines "$dataset" --seeds "$out/seeds.csv" --step 0.
              --max-steps 2000 --attribute q --session "$session" | sed -n 's/.*"object": "\(.*\)".*/\1/p')"
 surface_obj="$(cf --json stream-surface "$dataset" --seed-line 1,2,3.14159:5,2,3.14159 --length 4 \
                --session "$session" | sed -n 's/.*"object": "\(.*\)".*/\1/p')"
+# Stream ribbons: 12 streamlines sampled with their vorticity, so the bands spin with the flow.
+printf 'x,y,z\n' >"$out/ribbon_seeds.csv"
+for i in 0 1 2 3 4 5 6 7 8 9 10 11; do echo "$((1 + i % 4)).5,$((2 + i / 4)).0,3.14159" >>"$out/ribbon_seeds.csv"; done
+ribbons_obj="$(cf --json streamlines "$dataset" --seeds "$out/ribbon_seeds.csv" --step 0.05 \
+               --max-steps 300 --attribute vorticity --session "$session" | sed -n 's/.*"object": "\(.*\)".*/\1/p')"
 {
   echo
   echo "Images:"
@@ -72,6 +77,8 @@ surface_obj="$(cf --json stream-surface "$dataset" --seed-line 1,2,3.14159:5,2,3
      --azimuth 60 --elevation 30 --out "$out/stream_surface.png" | sed 's/^/  /'
   cf render --session "$session" --item "$lines_obj:q:RdBu:0.35" --item "$surface_obj:time:Purples" \
      --legend --out "$out/surface_and_lines.png" | sed 's/^/  /'
+  cf render --session "$session" --item "$ribbons_obj:speed:YlOrRd" --ribbons --legend \
+     --out "$out/stream_ribbons.png" | sed 's/^/  /'
 } >>"$summary" || echo "  (rendering unavailable: see $out/server.log)" >>"$summary"
 cf session-delete "$session"
 
