@@ -229,5 +229,22 @@ TEST_F(LiveInteractE2eTest, CliStepsScriptChangesParameters) {
   EXPECT_NE(bad.err.find(":2: unknown key 'wobble'"), std::string::npos) << bad.err;
 }
 
+// Live streamlines drawn as ribbons (the CLI then also samples their vorticity, so that they spin
+// with the flow): the stream serves frames.
+TEST_F(LiveInteractE2eTest, CliRibbonsOfLiveStreamlines) {
+  const std::string steps = (dir_ / "ribbon_steps.txt").string();
+  std::ofstream(steps) << "kind=streamlines dataset=builtin/abc rake=1,1,1:3,3,1 count=6 step=0.05 "
+                          "max-steps=200 color-by=speed\n"
+                          "azimuth=40\n";
+  const std::string out = (dir_ / "ribbons").string();
+  const CommandResult r = RunCommand({BinaryPath("clearflow"), "--server", server_->address(), "--json",
+                                      "interactive", "--session", session_, "--steps", steps, "--ribbons",
+                                      "--width", "160", "--height", "120", "--out-dir", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_GE(j.at("frames").get<int>(), 1);
+  EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(out) / "frame_0001.png"));
+}
+
 }  // namespace
 }  // namespace clearflow::testing

@@ -64,7 +64,8 @@ struct ScriptState {
   v1::RenderItem style;  // color_by, color_map, opacity of the live (or first) item
 };
 
-v1::LiveObject ToLiveObject(const LiveSpec& l) {
+// `ribbons`: live streamlines also sample the vorticity, so that their ribbons spin with the flow.
+v1::LiveObject ToLiveObject(const LiveSpec& l, bool ribbons) {
   v1::LiveObject o;
   o.set_id("live");
   v1::IntegrationParams params;
@@ -81,6 +82,7 @@ v1::LiveObject ToLiveObject(const LiveSpec& l) {
     r->set_dataset(l.dataset);
     r->set_step(l.time_step);
     *r->mutable_params() = params;
+    if (ribbons) r->add_attributes("vorticity");
   } else if (l.kind == "pathlines") {
     v1::ComputePathlinesRequest* r = o.mutable_pathlines();
     r->set_dataset(l.dataset);
@@ -242,7 +244,7 @@ absl::StatusOr<std::vector<v1::InteractRequest>> ReadSteps(
       if (st.live.dataset.empty())
         return absl::InvalidArgumentError(
             absl::StrCat(path, ":", number, ": the live object needs dataset=NAME"));
-      *request.add_live() = ToLiveObject(st.live);
+      *request.add_live() = ToLiveObject(st.live, o.ribbons);
     }
     if (style || (recipe && out.empty()))
       for (v1::RenderItem& item : ScriptItems(fixed, st)) {
