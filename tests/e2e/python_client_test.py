@@ -340,6 +340,20 @@ class RenderCallsTest(ClientTestBase):
         self.assertEqual(png_size(a.png), (96, 64))
         self.assertNotEqual(a.png, b.png)
 
+    def test_ribbons_and_line_styles(self):
+        tube = self.render_or_skip(self.session, RenderItem(self.lines.object, "speed"), width=96, height=64)
+        ribbon = self.session.render(RenderItem(self.lines.object, "speed", line_style="ribbon"), width=96, height=64)
+        self.assertEqual(png_size(ribbon.png), (96, 64))
+        self.assertNotEqual(ribbon.png, tube.png)
+        with self.assertError(Code.INVALID_ARGUMENT, "line_style", "ribbon"):
+            self.session.render(RenderItem(self.lines.object, line_style="zigzag"))
+        # An enum value the server does not know (an older or newer client) names the field too.
+        from clearflow.v1 import clearflow_service_pb2 as pb
+        request = pb.RenderRequest(session=self.session.name, width=16, height=16,
+                                   items=[pb.RenderItem(object=self.lines.object, line_style=7)])
+        with self.assertError(Code.INVALID_ARGUMENT, "items[0].line_style", "RIBBON"):
+            self.client._call("Render", request)
+
     def test_render_errors_name_the_field(self):
         self.render_or_skip(self.session, self.lines, width=16, height=16)  # renderer present?
         with self.assertError(Code.INVALID_ARGUMENT, "items[0].color_map", "YlGnBu"):
