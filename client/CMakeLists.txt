@@ -8,11 +8,18 @@ target_include_directories(clearflow_client PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(clearflow_client PUBLIC clearflow::proto absl::status absl::statusor
                       PRIVATE clearflow::warnings)
 
+# The CLI's browser live view of the interactive stream (Boost.Asio sockets).
+add_library(clearflow_live_view STATIC cpp/live_view.cc)
+add_library(clearflow::live_view ALIAS clearflow_live_view)
+target_include_directories(clearflow_live_view PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(clearflow_live_view PUBLIC absl::status absl::statusor
+                      PRIVATE Boost::headers absl::strings Threads::Threads clearflow::warnings)
+
 add_executable(clearflow cpp/main.cc cpp/cli/cli_context.cc cpp/cli/dataset_verbs.cc
                cpp/cli/integral_verbs.cc cpp/cli/session_verbs.cc
                cpp/cli/interactive_verbs.cc cpp/cli/family_verbs.cc
                cpp/cli/operation_verbs.cc)
-target_link_libraries(clearflow PRIVATE clearflow::client CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(clearflow PRIVATE clearflow::client clearflow::live_view CLI11::CLI11 nlohmann_json::nlohmann_json
                       absl::strings
                       clearflow::warnings)
 

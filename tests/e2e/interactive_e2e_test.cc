@@ -7,7 +7,11 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <fcntl.h>
+
+#include <boost/asio.hpp>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -243,6 +247,63 @@ TEST_F(InteractiveE2eTest, CliWritesNumberedFramesAndLatencies) {
   char extra[32];
   std::snprintf(extra, sizeof extra, "frame_%04d.png", frames + 1);
   EXPECT_FALSE(fs::exists(fs::path(out) / extra));
+}
+
+// --live-view: while the CLI streams, a browser (here a socket) watching /stream gets the frames
+// as PNG parts; the CLI's --json names the URL.
+TEST_F(InteractiveE2eTest, CliLiveViewStreamsTheFramesToABrowser) {
+  namespace asio = boost::asio;
+  int port = 0;
+  {  // a free port (the kernel's pick; the tiny race with other processes is acceptable here)
+    asio::io_context io;
+    asio::ip::tcp::acceptor probe(io, asio::ip::tcp::endpoint(asio::ip::make_address("127.0.0.1"), 0));
+    port = probe.local_endpoint().port();
+  }
+  const std::string cli = BinaryPath("clearflow"), address = server_->address(),
+                    live = "127.0.0.1:" + std::to_string(port), out_file = (dir_ / "live.json").string();
+  std::vector<std::string> args = {cli,  "--server", address, "--json", "interactive", "--session", session_, "--item",
+                                   object_, "--frames", "60", "--rate", "20", "--width", "160", "--height", "120",
+                                   "--live-view", live};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid;
+  ASSERT_EQ(posix_spawn(&pid, cli.c_str(), &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  // Watch: connect (retrying while the CLI starts), read until two PNG parts came.
+  std::string seen;
+  asio::io_context io;
+  for (int attempt = 0; attempt < 100 && seen.empty(); ++attempt) {
+    asio::ip::tcp::socket socket(io);
+    boost::system::error_code ec;
+    socket.connect(asio::ip::tcp::endpoint(asio::ip::make_address("127.0.0.1"), static_cast<unsigned short>(port)), ec);
+    if (ec) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(30));
+      continue;
+    }
+    asio::write(socket, asio::buffer(std::string("GET /stream HTTP/1.1\r\n\r\n")), ec);
+    char buf[8192];
+    const std::string png_signature = "\x89PNG\r\n\x1a\n";
+    size_t pngs = 0;
+    while (!ec && pngs < 2) {
+      const size_t n = socket.read_some(asio::buffer(buf), ec);
+      seen.append(buf, n);
+      pngs = 0;
+      for (size_t at = seen.find(png_signature); at != std::string::npos; at = seen.find(png_signature, at + 1)) ++pngs;
+    }
+    EXPECT_GE(pngs, 2u) << ec.message();
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+  EXPECT_NE(seen.find("Content-Type: multipart/x-mixed-replace"), std::string::npos) << seen.substr(0, 200);
+  std::ifstream in(out_file);
+  const json j = json::parse(in);
+  EXPECT_EQ(j.at("live_view").get<std::string>(), "http://" + live + "/");
+  EXPECT_GE(j.at("frames").get<int>(), 2);
 }
 
 TEST_F(InteractiveE2eTest, ImportedVtpIsAnObjectThatRenders) {

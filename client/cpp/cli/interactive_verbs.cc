@@ -16,6 +16,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "client/cpp/live_view.h"
 #include "client/cpp/cli/cli_context.h"
 #include "client/cpp/cli/integral_options.h"
 
@@ -33,6 +34,7 @@ struct InteractiveOptions {
   uint32_t width = 1024, height = 768;
   bool silhouettes = false, lines = false, ribbons = false, legend = false;
   std::string out_dir;
+  std::string live_view;  // HOST:PORT of the browser live view, empty = none
   std::string steps;  // script of changes, one request a line
 };
 
@@ -317,6 +319,14 @@ int RunInteractive(CliContext& c, const InteractiveOptions& o) {
           absl::InvalidArgumentError(absl::StrCat("--out-dir '", o.out_dir, "': ", ec.message())));
   }
 
+  std::unique_ptr<client::LiveView> live_view;
+  if (!o.live_view.empty()) {
+    auto started = client::LiveView::Start(o.live_view);
+    if (!started.ok()) return Fail(started.status());
+    live_view = std::move(*started);
+    std::fprintf(stderr, "live view: %s\n", live_view->url().c_str());
+  }
+
   std::unique_ptr<client::InteractStream> stream = c.Client().Interact();
   std::vector<Clock::time_point> sent(requests.size());
   std::mutex sent_mu;  // the writer stamps, the reader reads the stamps
@@ -355,6 +365,7 @@ int RunInteractive(CliContext& c, const InteractiveOptions& o) {
     }
     answered = std::max(answered, id);
     dropped += frame.dropped();
+    if (live_view) live_view->Publish(frame.png());
     std::string path;
     if (!o.out_dir.empty()) {
       char name[32];
@@ -388,12 +399,12 @@ int RunInteractive(CliContext& c, const InteractiveOptions& o) {
       count > 0 ? std::chrono::duration<double>(last_arrival - sent.front()).count() : 0;
   const double fps = span > 0 ? count / span : 0;
   if (c.json_output) {
-    std::cout << json{{"requests", num_requests},       {"frames", count},
+    json summary = json{{"requests", num_requests},       {"frames", count},
                       {"dropped", dropped},         {"last_request_id", answered},
                       {"latency_p50_seconds", p50}, {"latency_p99_seconds", p99},
-                      {"frames_per_second", fps},   {"per_frame", frames}}
-                     .dump(2)
-              << std::endl;
+                      {"frames_per_second", fps},   {"per_frame", frames}};
+    if (live_view) summary["live_view"] = live_view->url();
+    std::cout << summary.dump(2) << std::endl;
   } else {
     std::printf(
         "%d requests -> %d frames (%llu coalesced away)%s%s; latency p50 %.3f s, p99 "
@@ -456,6 +467,9 @@ void AddInteractiveVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs)
         ->excludes("--lines");
     command->add_flag("--legend", o->legend, "colour legend for each coloured item");
     command->add_option("--out-dir", o->out_dir, "write frame_0001.png ... here");
+    command->add_option("--live-view", o->live_view,
+                        "HOST:PORT: show the frames live in a browser at http://HOST:PORT/ (PORT 0: any free "
+                        "port; the URL is printed on stderr)");
     command->add_option(
         "--steps", o->steps,
         "script of changes, one request a line of KEY=VALUE: azimuth elevation zoom (camera); "

@@ -1,0 +1,190 @@
+#include "client/cpp/live_view.h"
+
+#include <sys/socket.h>
+#include <sys/time.h>
+
+#include <algorithm>
+#include <boost/asio.hpp>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/string_view.h"
+
+namespace clearflow::client {
+namespace {
+
+namespace asio = boost::asio;
+using asio::ip::tcp;
+
+constexpr char kBoundary[] = "clearflowframe";
+constexpr char kPage[] =
+    "<!doctype html><html><head><meta charset=\"utf-8\"><title>ClearFlow live view</title>"
+    "<style>body{margin:0;background:#1b1b22;display:flex;align-items:center;justify-content:center;"
+    "height:100vh}img{max-width:100vw;max-height:100vh}</style></head>"
+    "<body><img src=\"/stream\" alt=\"ClearFlow interactive stream\"></body></html>";
+
+// A blocked write to a viewer that stopped reading gives up after this long.
+void SetSendTimeout(tcp::socket& socket, int seconds) {
+  timeval tv{seconds, 0};
+  setsockopt(socket.native_handle(), SOL_SOCKET, SO_SNDTIMEO, &tv, sizeof tv);
+  setsockopt(socket.native_handle(), SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+}
+
+}  // namespace
+
+struct LiveView::Impl {
+  asio::io_context io;
+  tcp::acceptor acceptor{io};
+  std::thread accept_thread;
+  std::mutex mu;
+  std::condition_variable changed;
+  std::string frame;      // newest PNG
+  uint64_t sequence = 0;  // frames published so far
+  bool closing = false;
+  std::vector<std::thread> connections;
+  std::vector<std::shared_ptr<tcp::socket>> sockets;  // to shut down on close
+
+  void AcceptLoop() {
+    for (;;) {
+      auto socket = std::make_shared<tcp::socket>(io);
+      boost::system::error_code ec;
+      acceptor.accept(*socket, ec);
+      std::lock_guard<std::mutex> lock(mu);
+      if (closing) return;
+      if (ec) continue;
+      SetSendTimeout(*socket, 5);
+      sockets.push_back(socket);
+      connections.emplace_back([this, socket] {
+        Serve(*socket);
+        // Done: the viewer sees the end of the response. Closed under the lock, so that the
+        // destructor's shutdown never meets a closed (and perhaps reused) descriptor.
+        std::lock_guard<std::mutex> done(mu);
+        std::erase(sockets, socket);
+        boost::system::error_code ignored;
+        socket->shutdown(tcp::socket::shutdown_both, ignored);
+        socket->close(ignored);
+      });
+    }
+  }
+
+  bool Write(tcp::socket& socket, absl::string_view bytes) {
+    boost::system::error_code ec;
+    asio::write(socket, asio::buffer(bytes.data(), bytes.size()), ec);
+    return !ec;
+  }
+
+  void Serve(tcp::socket& socket) {
+    asio::streambuf request;
+    boost::system::error_code ec;
+    asio::read_until(socket, request, "\r\n\r\n", ec);
+    if (ec) return;
+    std::string line;
+    std::istream in(&request);
+    std::getline(in, line);
+    // "GET /path HTTP/1.1"
+    const size_t a = line.find(' '), b = a == std::string::npos ? a : line.find(' ', a + 1);
+    const std::string method = line.substr(0, a), path = a == std::string::npos ? "" : line.substr(a + 1, b - a - 1);
+    auto respond = [&](absl::string_view status, absl::string_view type, absl::string_view body) {
+      Write(socket, absl::StrCat("HTTP/1.1 ", status, "\r\nContent-Type: ", type, "\r\nContent-Length: ", body.size(),
+                                 "\r\nCache-Control: no-store\r\nConnection: close\r\n\r\n"));
+      Write(socket, body);
+    };
+    if (method != "GET") return respond("405 Method Not Allowed", "text/plain", "GET only\n");
+    if (path == "/" || path == "/index.html") return respond("200 OK", "text/html; charset=utf-8", kPage);
+    if (path == "/frame.png") {
+      std::string png;
+      {
+        std::lock_guard<std::mutex> lock(mu);
+        png = frame;
+      }
+      if (png.empty()) return respond("404 Not Found", "text/plain", "no frame yet\n");
+      return respond("200 OK", "image/png", png);
+    }
+    if (path != "/stream") return respond("404 Not Found", "text/plain", "try / , /stream or /frame.png\n");
+    if (!Write(socket, absl::StrCat("HTTP/1.1 200 OK\r\nContent-Type: multipart/x-mixed-replace; boundary=", kBoundary,
+                                    "\r\nCache-Control: no-store\r\nConnection: close\r\n\r\n")))
+      return;
+    uint64_t sent = 0;
+    for (;;) {
+      std::string png;
+      {
+        std::unique_lock<std::mutex> lock(mu);
+        changed.wait(lock, [&] { return closing || sequence > sent; });
+        if (closing && sequence == sent) break;
+        png = frame;  // the newest: frames published meanwhile are skipped
+        sent = sequence;
+      }
+      if (!Write(socket, absl::StrCat("--", kBoundary, "\r\nContent-Type: image/png\r\nContent-Length: ", png.size(),
+                                      "\r\n\r\n")) ||
+          !Write(socket, png) || !Write(socket, "\r\n"))
+        return;
+    }
+    Write(socket, absl::StrCat("--", kBoundary, "--\r\n"));
+  }
+};
+
+LiveView::LiveView(std::unique_ptr<Impl> impl, std::string host, int port)
+    : impl_(std::move(impl)), host_(std::move(host)), port_(port) {}
+
+absl::StatusOr<std::unique_ptr<LiveView>> LiveView::Start(const std::string& address) {
+  const size_t colon = address.rfind(':');
+  int port = -1;
+  if (colon == std::string::npos || !absl::SimpleAtoi(address.substr(colon + 1), &port) || port < 0 || port > 65535)
+    return absl::InvalidArgumentError(absl::StrCat("--live-view '", address, "': expected HOST:PORT (PORT 0..65535)"));
+  const std::string host = address.substr(0, colon);
+  auto impl = std::make_unique<Impl>();
+  boost::system::error_code ec;
+  const asio::ip::address ip = asio::ip::make_address(host.empty() ? "127.0.0.1" : host, ec);
+  if (ec) return absl::InvalidArgumentError(absl::StrCat("--live-view '", address, "': ", ec.message()));
+  const tcp::endpoint endpoint(ip, static_cast<unsigned short>(port));
+  impl->acceptor.open(endpoint.protocol(), ec);
+  if (!ec) impl->acceptor.set_option(tcp::acceptor::reuse_address(true), ec);
+  if (!ec) impl->acceptor.bind(endpoint, ec);
+  if (!ec) impl->acceptor.listen(asio::socket_base::max_listen_connections, ec);
+  if (ec) return absl::InvalidArgumentError(absl::StrCat("--live-view '", address, "': ", ec.message()));
+  const int bound = impl->acceptor.local_endpoint().port();
+  Impl* raw = impl.get();
+  impl->accept_thread = std::thread([raw] { raw->AcceptLoop(); });
+  return std::unique_ptr<LiveView>(new LiveView(std::move(impl), ip.to_string(), bound));
+}
+
+LiveView::~LiveView() {
+  {
+    std::lock_guard<std::mutex> lock(impl_->mu);
+    impl_->closing = true;
+  }
+  impl_->changed.notify_all();  // streams send the closing boundary and end
+  // Closing a listening socket does not wake a blocked accept() on Linux: connect to it once.
+  {
+    boost::system::error_code ec;
+    tcp::socket wake(impl_->io);
+    const auto local = impl_->acceptor.local_endpoint(ec);
+    const auto target = local.address().is_unspecified() ? asio::ip::make_address("127.0.0.1") : local.address();
+    if (!ec) wake.connect(tcp::endpoint(target, local.port()), ec);
+  }
+  impl_->accept_thread.join();
+  boost::system::error_code ec;
+  impl_->acceptor.close(ec);
+  // A connection still reading its request stops reading (its writes, the streams' last parts,
+  // still go out; a viewer that stopped reading times out after 5 s).
+  std::vector<std::thread> threads;
+  {
+    std::lock_guard<std::mutex> lock(impl_->mu);
+    for (const auto& socket : impl_->sockets) ::shutdown(socket->native_handle(), SHUT_RD);
+    threads.swap(impl_->connections);
+  }
+  for (std::thread& t : threads) t.join();
+}
+
+std::string LiveView::url() const { return absl::StrCat("http://", host_, ":", port_, "/"); }
+
+void LiveView::Publish(std::string png) {
+  {
+    std::lock_guard<std::mutex> lock(impl_->mu);
+    impl_->frame = std::move(png);
+    ++impl_->sequence;
+  }
+  impl_->changed.notify_all();
+}
+
+}  // namespace clearflow::client

@@ -1,0 +1,45 @@
+// A live view of the interactive stream in a web browser, for the thin desktop: the CLI serves
+// the frames it receives over plain HTTP on a local port (open http://HOST:PORT/, or forward the
+// port over ssh). No GUI toolkit and no display are needed on either side.
+//   GET /           a page showing /stream
+//   GET /stream     multipart/x-mixed-replace: one image/png part per new frame (latest wins: a
+//                   browser that reads slower than frames arrive skips to the newest)
+//   GET /frame.png  the newest frame (404 before the first)
+// Blocking sockets (Boost.Asio), one thread per connection: a handful of viewers at most.
+#pragma once
+
+#include <condition_variable>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "absl/status/statusor.h"
+
+namespace clearflow::client {
+
+class LiveView {
+ public:
+  // Listens on "HOST:PORT" (PORT 0: an ephemeral one, see port()). InvalidArgument naming the
+  // address when it is malformed or cannot be bound.
+  static absl::StatusOr<std::unique_ptr<LiveView>> Start(const std::string& address);
+  ~LiveView();  // closes every connection and joins the threads
+  LiveView(const LiveView&) = delete;
+  LiveView& operator=(const LiveView&) = delete;
+
+  int port() const { return port_; }
+  std::string url() const;
+  // The newest frame (PNG bytes); wakes the /stream connections.
+  void Publish(std::string png);
+
+ private:
+  struct Impl;
+  explicit LiveView(std::unique_ptr<Impl> impl, std::string host, int port);
+  std::unique_ptr<Impl> impl_;
+  std::string host_;
+  int port_ = 0;
+};
+
+}  // namespace clearflow::client

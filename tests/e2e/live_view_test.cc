@@ -1,0 +1,98 @@
+// The CLI's browser live view (client/cpp/live_view.h) over loopback: the page, the newest frame,
+// the multipart stream of new frames (ending with the closing boundary when the view closes),
+// errors for unknown paths and methods, and a clear error for a bad address.
+#include "client/cpp/live_view.h"
+
+#include <gtest/gtest.h>
+
+#include <boost/asio.hpp>
+#include <chrono>
+#include <string>
+#include <thread>
+
+namespace clearflow::testing {
+namespace {
+
+namespace asio = boost::asio;
+using asio::ip::tcp;
+
+// Sends `request` to the view and returns everything it answers until it closes the connection.
+std::string Fetch(int port, const std::string& request) {
+  asio::io_context io;
+  tcp::socket socket(io);
+  boost::system::error_code ec;
+  socket.connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), static_cast<unsigned short>(port)), ec);
+  if (!ec) asio::write(socket, asio::buffer(request), ec);
+  std::string out;
+  if (ec) return out;
+  char buf[4096];
+  for (;;) {
+    const size_t n = socket.read_some(asio::buffer(buf), ec);
+    out.append(buf, n);
+    if (ec) break;
+  }
+  return out;
+}
+
+std::string Get(int port, const std::string& path) {
+  return Fetch(port, "GET " + path + " HTTP/1.1\r\nHost: x\r\n\r\n");
+}
+
+TEST(LiveView, ServesThePageTheNewestFrameAndErrors) {
+  auto view = client::LiveView::Start("127.0.0.1:0");
+  ASSERT_TRUE(view.ok()) << view.status();
+  const int port = (*view)->port();
+  ASSERT_GT(port, 0);
+  EXPECT_EQ((*view)->url(), "http://127.0.0.1:" + std::to_string(port) + "/");
+  EXPECT_NE(Get(port, "/").find("<img src=\"/stream\""), std::string::npos);
+  EXPECT_EQ(Get(port, "/frame.png").rfind("HTTP/1.1 404", 0), 0u);
+  (*view)->Publish("first frame");
+  (*view)->Publish("second frame");
+  const std::string frame = Get(port, "/frame.png");
+  EXPECT_EQ(frame.rfind("HTTP/1.1 200 OK", 0), 0u) << frame;
+  EXPECT_NE(frame.find("Content-Type: image/png"), std::string::npos);
+  EXPECT_EQ(frame.substr(frame.size() - 12), "second frame");
+  EXPECT_EQ(Get(port, "/nope").rfind("HTTP/1.1 404", 0), 0u);
+  EXPECT_EQ(Fetch(port, "POST / HTTP/1.1\r\n\r\n").rfind("HTTP/1.1 405", 0), 0u);
+}
+
+TEST(LiveView, StreamsEveryNewFrameUntilItCloses) {
+  auto view = client::LiveView::Start("127.0.0.1:0");
+  ASSERT_TRUE(view.ok()) << view.status();
+  const int port = (*view)->port();
+  (*view)->Publish("frame 1");
+  std::string stream;
+  std::thread viewer([&] { stream = Get(port, "/stream"); });
+  // Publish a few more while the viewer reads, then close the view: the stream ends.
+  for (int i = 2; i <= 4; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    (*view)->Publish("frame " + std::to_string(i));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  view->reset();
+  viewer.join();
+  EXPECT_EQ(stream.rfind("HTTP/1.1 200 OK", 0), 0u) << stream;
+  EXPECT_NE(stream.find("multipart/x-mixed-replace; boundary=clearflowframe"), std::string::npos);
+  size_t parts = 0;
+  for (size_t at = stream.find("Content-Type: image/png"); at != std::string::npos;
+       at = stream.find("Content-Type: image/png", at + 1))
+    ++parts;
+  // 100 ms apart, normally none is skipped; on a loaded machine the viewer may connect late or read
+  // slowly and skip to the newest, but the newest is always sent before the stream ends.
+  EXPECT_GE(parts, 2u) << stream;
+  EXPECT_LE(parts, 4u) << stream;
+  EXPECT_NE(stream.find("frame 4"), std::string::npos) << stream;
+  EXPECT_EQ(stream.substr(stream.size() - 20), "--clearflowframe--\r\n");
+}
+
+TEST(LiveView, BadAddressesNameTheFlag) {
+  for (const std::string address : {"127.0.0.1", "127.0.0.1:99999", "nohost:80", "127.0.0.1:x"}) {
+    auto view = client::LiveView::Start(address);
+    ASSERT_FALSE(view.ok()) << address;
+    EXPECT_EQ(view.status().code(), absl::StatusCode::kInvalidArgument);
+    EXPECT_NE(view.status().message().find("--live-view '" + address + "'"), std::string::npos) << view.status();
+  }
+}
+
+}  // namespace
+}  // namespace clearflow::testing
