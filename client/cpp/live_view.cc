@@ -4,10 +4,12 @@
 #include <sys/time.h>
 
 #include <algorithm>
+#include <cmath>
 #include <boost/asio.hpp>
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
 #include "absl/strings/string_view.h"
 
 namespace clearflow::client {
@@ -17,11 +19,38 @@ namespace asio = boost::asio;
 using asio::ip::tcp;
 
 constexpr char kBoundary[] = "clearflowframe";
-constexpr char kPage[] =
-    "<!doctype html><html><head><meta charset=\"utf-8\"><title>ClearFlow live view</title>"
-    "<style>body{margin:0;background:#1b1b22;display:flex;align-items:center;justify-content:center;"
-    "height:100vh}img{max-width:100vw;max-height:100vh}</style></head>"
-    "<body><img src=\"/stream\" alt=\"ClearFlow interactive stream\"></body></html>";
+// The page: the stream as an image; with camera control (GET /camera answers), dragging turns the
+// camera (0.3 degrees per pixel) and the wheel zooms, one move in flight at a time.
+constexpr char kPage[] = R"(<!doctype html><html><head><meta charset="utf-8"><title>ClearFlow live view</title>
+<style>body{margin:0;background:#1b1b22;display:flex;align-items:center;justify-content:center;height:100vh}
+img{max-width:100vw;max-height:100vh;user-select:none;-webkit-user-drag:none}</style></head>
+<body><img id="view" src="/stream" alt="ClearFlow interactive stream" draggable="false">
+<script>
+let cam = null, busy = false, dirty = false, drag = null;
+function send() {
+  if (!cam || busy || !dirty) return;
+  busy = true; dirty = false;
+  fetch(`/camera?azimuth=${cam.azimuth}&elevation=${cam.elevation}&zoom=${cam.zoom}`)
+    .then(r => r.ok ? r.json() : null).then(c => { if (c) cam = Object.assign(c, dirty ? cam : {}); })
+    .finally(() => { busy = false; send(); });
+}
+fetch('/camera').then(r => r.ok ? r.json() : null).then(c => { cam = c; }).catch(() => {});
+const view = document.getElementById('view');
+view.addEventListener('pointerdown', e => { drag = [e.clientX, e.clientY]; view.setPointerCapture(e.pointerId); });
+view.addEventListener('pointerup', () => { drag = null; });
+view.addEventListener('pointermove', e => {
+  if (!drag || !cam) return;
+  cam.azimuth -= 0.3 * (e.clientX - drag[0]);
+  cam.elevation = Math.max(-89, Math.min(89, cam.elevation + 0.3 * (e.clientY - drag[1])));
+  drag = [e.clientX, e.clientY]; dirty = true; send();
+});
+view.addEventListener('wheel', e => {
+  if (!cam) return;
+  e.preventDefault();
+  cam.zoom = Math.max(0.05, Math.min(50, cam.zoom * Math.exp(-0.001 * e.deltaY))); dirty = true; send();
+}, {passive: false});
+</script></body></html>
+)";
 
 // A blocked write to a viewer that stopped reading gives up after this long.
 void SetSendTimeout(tcp::socket& socket, int seconds) {
@@ -41,6 +70,7 @@ struct LiveView::Impl {
   std::string frame;      // newest PNG
   uint64_t sequence = 0;  // frames published so far
   bool closing = false;
+  LiveView::CameraHandler camera;
   std::vector<std::thread> connections;
   std::vector<std::shared_ptr<tcp::socket>> sockets;  // to shut down on close
 
@@ -73,6 +103,29 @@ struct LiveView::Impl {
     return !ec;
   }
 
+  // GET /camera?azimuth=..&elevation=..&zoom=..: each given parameter must be a finite number.
+  template <class Respond>
+  void Camera(const std::string& path, Respond& respond) {
+    if (!camera) return respond("404 Not Found", "text/plain", "this view only watches (no --control)\n");
+    std::optional<double> values[3];
+    const char* names[3] = {"azimuth", "elevation", "zoom"};
+    const size_t q = path.find('?');
+    if (q != std::string::npos) {
+      for (absl::string_view pair : absl::StrSplit(absl::string_view(path).substr(q + 1), '&', absl::SkipEmpty())) {
+        const size_t eq = pair.find('=');
+        const absl::string_view key = pair.substr(0, eq), value = eq == absl::string_view::npos ? "" : pair.substr(eq + 1);
+        int k = 0;
+        while (k < 3 && key != names[k]) ++k;
+        double v = 0;
+        if (k == 3 || !absl::SimpleAtod(value, &v) || !std::isfinite(v))
+          return respond("400 Bad Request", "text/plain",
+                         absl::StrCat("/camera: '", pair, "': expected azimuth, elevation or zoom = a finite number\n"));
+        values[k] = v;
+      }
+    }
+    respond("200 OK", "application/json", camera(values[0], values[1], values[2]));
+  }
+
   void Serve(tcp::socket& socket) {
     asio::streambuf request;
     boost::system::error_code ec;
@@ -100,6 +153,7 @@ struct LiveView::Impl {
       if (png.empty()) return respond("404 Not Found", "text/plain", "no frame yet\n");
       return respond("200 OK", "image/png", png);
     }
+    if (path == "/camera" || path.rfind("/camera?", 0) == 0) return Camera(path, respond);
     if (path != "/stream") return respond("404 Not Found", "text/plain", "try / , /stream or /frame.png\n");
     if (!Write(socket, absl::StrCat("HTTP/1.1 200 OK\r\nContent-Type: multipart/x-mixed-replace; boundary=", kBoundary,
                                     "\r\nCache-Control: no-store\r\nConnection: close\r\n\r\n")))
@@ -177,6 +231,11 @@ LiveView::~LiveView() {
 }
 
 std::string LiveView::url() const { return absl::StrCat("http://", host_, ":", port_, "/"); }
+
+void LiveView::SetCameraHandler(CameraHandler handler) {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  impl_->camera = std::move(handler);
+}
 
 void LiveView::Publish(std::string png) {
   {

@@ -5,11 +5,16 @@
 //   GET /stream     multipart/x-mixed-replace: one image/png part per new frame (latest wins: a
 //                   browser that reads slower than frames arrive skips to the newest)
 //   GET /frame.png  the newest frame (404 before the first)
+//   GET /camera[?azimuth=DEG&elevation=DEG&zoom=F]  with a camera handler (SetCameraHandler):
+//                   the page's drag / wheel moves, answered with the camera as JSON; the page
+//                   sends the next move only when the last one was answered (latest wins)
 // Blocking sockets (Boost.Asio), one thread per connection: a handful of viewers at most.
 #pragma once
 
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
+#include <optional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -33,6 +38,12 @@ class LiveView {
   std::string url() const;
   // The newest frame (PNG bytes); wakes the /stream connections.
   void Publish(std::string png);
+  // Camera moves from the page: the handler gets the parameters given (unset = unchanged) and
+  // returns the camera after the move as a JSON object. Without one, /camera is 404 and the page
+  // only watches. Set before the first viewer connects.
+  using CameraHandler = std::function<std::string(std::optional<double> azimuth, std::optional<double> elevation,
+                                                   std::optional<double> zoom)>;
+  void SetCameraHandler(CameraHandler handler);
 
  private:
   struct Impl;

@@ -37,3 +37,12 @@ add_test(NAME python_family_e2e
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_family_test.py
                  ${PROJECT_BINARY_DIR})
 set_tests_properties(python_family_e2e PROPERTIES LABELS e2e TIMEOUT 300)
+
+# The live view page's script under Node with a fake DOM and fetch, where Node is installed.
+find_program(CLEARFLOW_NODE node)
+if(CLEARFLOW_NODE)
+  add_test(NAME live_view_page
+           COMMAND ${CLEARFLOW_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/live_view_page_test.js
+                   ${PROJECT_SOURCE_DIR}/client/cpp/live_view.cc)
+  set_tests_properties(live_view_page PROPERTIES LABELS e2e TIMEOUT 60)
+endif()

@@ -249,30 +249,40 @@ TEST_F(InteractiveE2eTest, CliWritesNumberedFramesAndLatencies) {
   EXPECT_FALSE(fs::exists(fs::path(out) / extra));
 }
 
-// --live-view: while the CLI streams, a browser (here a socket) watching /stream gets the frames
-// as PNG parts; the CLI's --json names the URL.
-TEST_F(InteractiveE2eTest, CliLiveViewStreamsTheFramesToABrowser) {
-  namespace asio = boost::asio;
-  int port = 0;
-  {  // a free port (the kernel's pick; the tiny race with other processes is acceptable here)
-    asio::io_context io;
-    asio::ip::tcp::acceptor probe(io, asio::ip::tcp::endpoint(asio::ip::make_address("127.0.0.1"), 0));
-    port = probe.local_endpoint().port();
-  }
-  const std::string cli = BinaryPath("clearflow"), address = server_->address(),
-                    live = "127.0.0.1:" + std::to_string(port), out_file = (dir_ / "live.json").string();
-  std::vector<std::string> args = {cli,  "--server", address, "--json", "interactive", "--session", session_, "--item",
-                                   object_, "--frames", "60", "--rate", "20", "--width", "160", "--height", "120",
-                                   "--live-view", live};
+// A free loopback port (the kernel's pick; the tiny race with other processes is acceptable here).
+int FreeLoopbackPort() {
+  boost::asio::io_context io;
+  boost::asio::ip::tcp::acceptor probe(
+      io, boost::asio::ip::tcp::endpoint(boost::asio::ip::make_address("127.0.0.1"), 0));
+  return probe.local_endpoint().port();
+}
+
+// Starts args[0] with args, its stdout into `out_file`; the pid, or -1.
+pid_t SpawnWithStdout(std::vector<std::string>& args, const std::string& out_file) {
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 1, out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid;
-  ASSERT_EQ(posix_spawn(&pid, cli.c_str(), &actions, nullptr, argv.data(), environ), 0);
+  pid_t pid = -1;
+  if (posix_spawn(&pid, args[0].c_str(), &actions, nullptr, argv.data(), environ) != 0) pid = -1;
   posix_spawn_file_actions_destroy(&actions);
+  return pid;
+}
+
+// --live-view: while the CLI streams, a browser (here a socket) watching /stream gets the frames
+// as PNG parts; the CLI's --json names the URL.
+TEST_F(InteractiveE2eTest, CliLiveViewStreamsTheFramesToABrowser) {
+  namespace asio = boost::asio;
+  const int port = FreeLoopbackPort();
+  const std::string cli = BinaryPath("clearflow"), address = server_->address(),
+                    live = "127.0.0.1:" + std::to_string(port), out_file = (dir_ / "live.json").string();
+  std::vector<std::string> args = {cli,  "--server", address, "--json", "interactive", "--session", session_, "--item",
+                                   object_, "--frames", "60", "--rate", "20", "--width", "160", "--height", "120",
+                                   "--live-view", live};
+  const pid_t pid = SpawnWithStdout(args, out_file);
+  ASSERT_GT(pid, 0);
   // Watch: connect (retrying while the CLI starts), read until two PNG parts came.
   std::string seen;
   asio::io_context io;
@@ -304,6 +314,68 @@ TEST_F(InteractiveE2eTest, CliLiveViewStreamsTheFramesToABrowser) {
   const json j = json::parse(in);
   EXPECT_EQ(j.at("live_view").get<std::string>(), "http://" + live + "/");
   EXPECT_GE(j.at("frames").get<int>(), 2);
+}
+
+// --control: the browser's camera moves become requests; the frame it watches changes; Ctrl-C
+// ends the CLI cleanly with its summary.
+TEST_F(InteractiveE2eTest, CliControlTurnsTheCameraFromTheBrowser) {
+  namespace asio = boost::asio;
+  const int port = FreeLoopbackPort();
+  const std::string cli = BinaryPath("clearflow"), address = server_->address(),
+                    live = "127.0.0.1:" + std::to_string(port), out_file = (dir_ / "control.json").string();
+  std::vector<std::string> args = {cli,     "--server", address,  "--json",   "interactive", "--session", session_,
+                                   "--item", object_ + ":speed", "--width", "160", "--height", "120",
+                                   "--live-view", live, "--control"};
+  const pid_t pid = SpawnWithStdout(args, out_file);
+  ASSERT_GT(pid, 0);
+  // One GET, or "" while the CLI is not listening yet.
+  auto get = [&](const std::string& path) {
+    asio::io_context io;
+    asio::ip::tcp::socket socket(io);
+    boost::system::error_code ec;
+    socket.connect(asio::ip::tcp::endpoint(asio::ip::make_address("127.0.0.1"), static_cast<unsigned short>(port)), ec);
+    std::string out;
+    if (ec) return out;
+    asio::write(socket, asio::buffer("GET " + path + " HTTP/1.1\r\n\r\n"), ec);
+    char buf[8192];
+    while (!ec) {
+      const size_t n = socket.read_some(asio::buffer(buf), ec);
+      out.append(buf, n);
+    }
+    return out;
+  };
+  auto body = [](const std::string& response) {
+    const size_t at = response.find("\r\n\r\n");
+    return at == std::string::npos ? std::string() : response.substr(at + 4);
+  };
+  auto wait_for = [&](auto&& done) {
+    for (int i = 0; i < 200; ++i) {
+      if (done()) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    }
+    return false;
+  };
+  std::string first;
+  EXPECT_TRUE(wait_for([&] {
+    const std::string r = get("/frame.png");
+    if (r.rfind("HTTP/1.1 200", 0) == 0) first = body(r);
+    return !first.empty();
+  })) << "no first frame";
+  const json start = json::parse(body(get("/camera")));
+  EXPECT_EQ(start.at("azimuth").get<double>(), 30.0);
+  const json moved = json::parse(body(get("/camera?azimuth=120&elevation=10")));
+  EXPECT_EQ(moved.at("azimuth").get<double>(), 120.0);
+  EXPECT_EQ(moved.at("elevation").get<double>(), 10.0);
+  EXPECT_TRUE(wait_for([&] { return body(get("/frame.png")) != first; })) << "the view did not turn";
+  EXPECT_EQ(get("/camera?zoom=x").rfind("HTTP/1.1 400", 0), 0u);
+  kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+  std::ifstream in(out_file);
+  const json j = json::parse(in);
+  EXPECT_GE(j.at("requests").get<int>(), 2);
+  EXPECT_GE(j.at("last_request_id").get<int>(), 2);
 }
 
 TEST_F(InteractiveE2eTest, ImportedVtpIsAnObjectThatRenders) {

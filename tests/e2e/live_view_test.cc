@@ -7,8 +7,10 @@
 
 #include <boost/asio.hpp>
 #include <chrono>
+#include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace clearflow::testing {
 namespace {
@@ -44,7 +46,7 @@ TEST(LiveView, ServesThePageTheNewestFrameAndErrors) {
   const int port = (*view)->port();
   ASSERT_GT(port, 0);
   EXPECT_EQ((*view)->url(), "http://127.0.0.1:" + std::to_string(port) + "/");
-  EXPECT_NE(Get(port, "/").find("<img src=\"/stream\""), std::string::npos);
+  EXPECT_NE(Get(port, "/").find("<img id=\"view\" src=\"/stream\""), std::string::npos);
   EXPECT_EQ(Get(port, "/frame.png").rfind("HTTP/1.1 404", 0), 0u);
   (*view)->Publish("first frame");
   (*view)->Publish("second frame");
@@ -83,6 +85,30 @@ TEST(LiveView, StreamsEveryNewFrameUntilItCloses) {
   EXPECT_LE(parts, 4u) << stream;
   EXPECT_NE(stream.find("frame 4"), std::string::npos) << stream;
   EXPECT_EQ(stream.substr(stream.size() - 20), "--clearflowframe--\r\n");
+}
+
+TEST(LiveView, CameraMovesReachTheHandler) {
+  auto view = client::LiveView::Start("127.0.0.1:0");
+  ASSERT_TRUE(view.ok()) << view.status();
+  const int port = (*view)->port();
+  EXPECT_EQ(Get(port, "/camera").rfind("HTTP/1.1 404", 0), 0u) << "no handler: watch only";
+  std::vector<std::string> calls;
+  (*view)->SetCameraHandler([&](std::optional<double> az, std::optional<double> el, std::optional<double> zoom) {
+    auto text = [](std::optional<double> v) { return v ? std::to_string(int(*v)) : std::string("-"); };
+    calls.push_back(text(az) + " " + text(el) + " " + text(zoom));
+    return std::string("{\"azimuth\": 1}");
+  });
+  const std::string answer = Get(port, "/camera?azimuth=120&zoom=2");
+  EXPECT_EQ(answer.rfind("HTTP/1.1 200 OK", 0), 0u) << answer;
+  EXPECT_NE(answer.find("application/json"), std::string::npos);
+  EXPECT_EQ(answer.substr(answer.size() - 14), "{\"azimuth\": 1}");
+  Get(port, "/camera");
+  EXPECT_EQ(Get(port, "/camera?zoom=big").rfind("HTTP/1.1 400", 0), 0u);
+  EXPECT_NE(Get(port, "/camera?tilt=3").find("'tilt=3'"), std::string::npos);
+  EXPECT_EQ(Get(port, "/camera?elevation=nan").rfind("HTTP/1.1 400", 0), 0u);
+  ASSERT_EQ(calls.size(), 2u);
+  EXPECT_EQ(calls[0], "120 - 2");
+  EXPECT_EQ(calls[1], "- - -");
 }
 
 TEST(LiveView, BadAddressesNameTheFlag) {

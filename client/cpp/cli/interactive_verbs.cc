@@ -2,6 +2,10 @@
 // Interact stream (or plays a script of camera and parameter changes, --steps) and writes the
 // frames as numbered PNGs; `import` uploads a .vtp into a session.
 #include <algorithm>
+#include <optional>
+#include <csignal>
+#include <condition_variable>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -35,6 +39,7 @@ struct InteractiveOptions {
   bool silhouettes = false, lines = false, ribbons = false, legend = false;
   std::string out_dir;
   std::string live_view;  // HOST:PORT of the browser live view, empty = none
+  bool control = false;   // the live view's drag / wheel move the camera, until interrupted
   std::string steps;  // script of changes, one request a line
 };
 
@@ -266,6 +271,10 @@ absl::StatusOr<std::vector<v1::InteractRequest>> ReadSteps(
   return out;
 }
 
+// --control runs until SIGINT / SIGTERM: the writer polls this flag (a signal handler may only set it).
+std::atomic<bool> g_interrupted{false};
+void OnInterrupt(int) { g_interrupted = true; }
+
 // Nearest-rank percentile of a sorted, non-empty vector.
 double Percentile(const std::vector<double>& sorted, double p) {
   const size_t rank = size_t(std::ceil(p / 100.0 * double(sorted.size())));
@@ -291,7 +300,7 @@ int RunInteractive(CliContext& c, const InteractiveOptions& o) {
     if (!steps.ok()) return Fail(steps.status());
     requests = std::move(*steps);
   } else {
-    for (int i = 0; i < o.frames; ++i) {
+    for (int i = 0; i < (o.control ? 1 : o.frames); ++i) {
       v1::InteractRequest request;
       if (i == 0) {  // later requests keep the scene and size
         request.set_session(o.session);
@@ -306,11 +315,9 @@ int RunInteractive(CliContext& c, const InteractiveOptions& o) {
       requests.push_back(std::move(request));
     }
   }
-  for (size_t i = 0; i < requests.size(); ++i) {
-    requests[i].set_request_id(uint64_t(i) + 1);
-    requests[i].set_silhouettes(o.silhouettes);
-  }
-  const int num_requests = int(requests.size());
+  for (v1::InteractRequest& request : requests) request.set_silhouettes(o.silhouettes);  // ids: when sent
+  if (o.control && o.live_view.empty())
+    return Fail(absl::InvalidArgumentError("--control needs --live-view HOST:PORT (the browser that controls)"));
   if (!o.out_dir.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(o.out_dir, ec);
@@ -324,23 +331,71 @@ int RunInteractive(CliContext& c, const InteractiveOptions& o) {
     auto started = client::LiveView::Start(o.live_view);
     if (!started.ok()) return Fail(started.status());
     live_view = std::move(*started);
-    std::fprintf(stderr, "live view: %s\n", live_view->url().c_str());
+    std::fprintf(stderr, "live view: %s%s\n", live_view->url().c_str(),
+                 o.control ? " (drag to turn, wheel to zoom; Ctrl-C ends)" : "");
+  }
+  // --control: the browser's camera, sent as requests by the writer below as it changes.
+  struct BrowserCamera {
+    std::mutex mu;
+    std::condition_variable moved;
+    double azimuth = 0, elevation = 0, zoom = 1;
+    uint64_t version = 0;
+  } browser;
+  browser.azimuth = o.azimuth;
+  browser.elevation = o.elevation;
+  browser.zoom = o.zoom;
+  if (o.control) {
+    g_interrupted = false;
+    std::signal(SIGINT, OnInterrupt);
+    std::signal(SIGTERM, OnInterrupt);
+    live_view->SetCameraHandler([&browser](std::optional<double> az, std::optional<double> el, std::optional<double> zoom) {
+      std::lock_guard<std::mutex> lock(browser.mu);
+      if (az || el || zoom) {
+        if (az) browser.azimuth = *az;
+        if (el) browser.elevation = std::clamp(*el, -89.0, 89.0);
+        if (zoom) browser.zoom = std::clamp(*zoom, 0.01, 100.0);
+        ++browser.version;
+        browser.moved.notify_all();
+      }
+      return json{{"azimuth", browser.azimuth}, {"elevation", browser.elevation}, {"zoom", browser.zoom}}.dump();
+    });
   }
 
   std::unique_ptr<client::InteractStream> stream = c.Client().Interact();
-  std::vector<Clock::time_point> sent(requests.size());
+  std::vector<Clock::time_point> sent;  // per request sent, by id - 1
+  sent.reserve(requests.size());
   std::mutex sent_mu;  // the writer stamps, the reader reads the stamps
+  auto stamp_and_write = [&](v1::InteractRequest& request) {
+    {
+      std::lock_guard<std::mutex> lock(sent_mu);
+      sent.push_back(Clock::now());
+      request.set_request_id(sent.size());
+    }
+    return stream->Write(request);
+  };
   std::thread writer([&] {
     const auto start = Clock::now();
-    for (int i = 0; i < num_requests; ++i) {
+    for (size_t i = 0; i < requests.size(); ++i) {
       if (o.rate_hz > 0)
         std::this_thread::sleep_until(start + std::chrono::duration_cast<Clock::duration>(
-                                                  std::chrono::duration<double>(i / o.rate_hz)));
+                                                  std::chrono::duration<double>(double(i) / o.rate_hz)));
+      if (!stamp_and_write(requests[i])) return;  // the server ended the stream
+    }
+    // --control: one request per browser move (the newest when several came meanwhile), until
+    // Ctrl-C / SIGTERM.
+    for (uint64_t seen = 0; o.control && !g_interrupted;) {
+      v1::InteractRequest request;
       {
-        std::lock_guard<std::mutex> lock(sent_mu);
-        sent[size_t(i)] = Clock::now();
+        std::unique_lock<std::mutex> lock(browser.mu);
+        if (!browser.moved.wait_for(lock, std::chrono::milliseconds(100), [&] { return browser.version > seen; }))
+          continue;
+        seen = browser.version;
+        request.mutable_camera()->set_azimuth_deg(browser.azimuth);
+        request.mutable_camera()->set_elevation_deg(browser.elevation);
+        request.mutable_camera()->set_zoom(browser.zoom);
       }
-      if (!stream->Write(requests[size_t(i)])) return;  // the server ended the stream
+      request.set_silhouettes(o.silhouettes);
+      if (!stamp_and_write(request)) return;
     }
     stream->WritesDone();
   });
@@ -359,7 +414,7 @@ int RunInteractive(CliContext& c, const InteractiveOptions& o) {
     const uint64_t id = frame.request_id();
     {
       std::lock_guard<std::mutex> lock(sent_mu);
-      if (id >= 1 && id <= uint64_t(num_requests))
+      if (id >= 1 && id <= uint64_t(sent.size()))
         for (uint64_t r = answered + 1; r <= id; ++r)
           latencies.push_back(std::chrono::duration<double>(arrival - sent[r - 1]).count());
     }
@@ -387,6 +442,7 @@ int RunInteractive(CliContext& c, const InteractiveOptions& o) {
                       {"out", path}});
   }
   writer.join();
+  const int num_requests = int(sent.size());
   const absl::Status status = stream->Finish();
   if (!write_error.ok()) return Fail(write_error);
   if (!status.ok()) return Fail(status);
@@ -467,6 +523,9 @@ void AddInteractiveVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs)
         ->excludes("--lines");
     command->add_flag("--legend", o->legend, "colour legend for each coloured item");
     command->add_option("--out-dir", o->out_dir, "write frame_0001.png ... here");
+    command->add_flag("--control", o->control,
+                      "with --live-view: the browser's drag turns and its wheel zooms the camera (one request per "
+                      "move); runs until Ctrl-C (--frames, --azimuth-step, --steps then set only the first view)");
     command->add_option("--live-view", o->live_view,
                         "HOST:PORT: show the frames live in a browser at http://HOST:PORT/ (PORT 0: any free "
                         "port; the URL is printed on stderr)");
