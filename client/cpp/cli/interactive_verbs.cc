@@ -2,17 +2,17 @@
 // Interact stream (or plays a script of camera and parameter changes, --steps) and writes the
 // frames as numbered PNGs; `import` uploads a .vtp into a session.
 #include <algorithm>
-#include <optional>
-#include <csignal>
-#include <condition_variable>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -20,9 +20,9 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
-#include "client/cpp/live_view.h"
 #include "client/cpp/cli/cli_context.h"
 #include "client/cpp/cli/integral_options.h"
+#include "client/cpp/live_view.h"
 
 namespace clearflow::cli {
 namespace {
