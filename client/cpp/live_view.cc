@@ -4,6 +4,7 @@
 #include <sys/time.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <boost/asio.hpp>
 
@@ -71,8 +72,26 @@ struct LiveView::Impl {
   uint64_t sequence = 0;  // frames published so far
   bool closing = false;
   LiveView::CameraHandler camera;
-  std::vector<std::thread> connections;
+  // One thread per connection; the page's camera moves are a connection each, so finished ones are
+  // joined as new ones come (a long session would otherwise keep every finished thread).
+  struct Connection {
+    std::thread thread;
+    std::shared_ptr<std::atomic<bool>> done;
+  };
+  std::vector<Connection> connections;
   std::vector<std::shared_ptr<tcp::socket>> sockets;  // to shut down on close
+
+  // Joins the finished connections (their last step is setting `done`). mu is held.
+  void ReapFinished() {
+    for (auto it = connections.begin(); it != connections.end();) {
+      if (it->done->load()) {
+        it->thread.join();
+        it = connections.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  }
 
   void AcceptLoop() {
     for (;;) {
@@ -83,17 +102,24 @@ struct LiveView::Impl {
       if (closing) return;
       if (ec) continue;
       SetSendTimeout(*socket, 5);
+      ReapFinished();
       sockets.push_back(socket);
-      connections.emplace_back([this, socket] {
-        Serve(*socket);
-        // Done: the viewer sees the end of the response. Closed under the lock, so that the
-        // destructor's shutdown never meets a closed (and perhaps reused) descriptor.
-        std::lock_guard<std::mutex> done(mu);
-        std::erase(sockets, socket);
-        boost::system::error_code ignored;
-        socket->shutdown(tcp::socket::shutdown_both, ignored);
-        socket->close(ignored);
-      });
+      auto done = std::make_shared<std::atomic<bool>>(false);
+      connections.push_back({std::thread([this, socket, done] {
+                               Serve(*socket);
+                               {
+                                 // The viewer sees the end of the response. Closed under the lock, so
+                                 // that the destructor's shutdown never meets a closed (and perhaps
+                                 // reused) descriptor.
+                                 std::lock_guard<std::mutex> finished(mu);
+                                 std::erase(sockets, socket);
+                                 boost::system::error_code ignored;
+                                 socket->shutdown(tcp::socket::shutdown_both, ignored);
+                                 socket->close(ignored);
+                               }
+                               done->store(true);
+                             }),
+                             done});
     }
   }
 
@@ -221,13 +247,13 @@ LiveView::~LiveView() {
   impl_->acceptor.close(ec);
   // A connection still reading its request stops reading (its writes, the streams' last parts,
   // still go out; a viewer that stopped reading times out after 5 s).
-  std::vector<std::thread> threads;
+  std::vector<Impl::Connection> connections;
   {
     std::lock_guard<std::mutex> lock(impl_->mu);
     for (const auto& socket : impl_->sockets) ::shutdown(socket->native_handle(), SHUT_RD);
-    threads.swap(impl_->connections);
+    connections.swap(impl_->connections);
   }
-  for (std::thread& t : threads) t.join();
+  for (Impl::Connection& c : connections) c.thread.join();
 }
 
 std::string LiveView::url() const { return absl::StrCat("http://", host_, ":", port_, "/"); }

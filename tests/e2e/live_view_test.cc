@@ -7,6 +7,7 @@
 
 #include <boost/asio.hpp>
 #include <chrono>
+#include <fstream>
 #include <optional>
 #include <string>
 #include <thread>
@@ -109,6 +110,26 @@ TEST(LiveView, CameraMovesReachTheHandler) {
   ASSERT_EQ(calls.size(), 2u);
   EXPECT_EQ(calls[0], "120 - 2");
   EXPECT_EQ(calls[1], "- - -");
+}
+
+// This process's virtual memory in MiB (/proc/self/status VmSize): a finished thread that is never
+// joined keeps its stack (8 MiB) mapped.
+double VirtualMib() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmSize:", 0) == 0) return std::stod(line.substr(7)) / 1024.0;
+  }
+  return 0;
+}
+
+TEST(LiveView, ManyCameraMovesLeaveNoThreadsBehind) {
+  auto view = client::LiveView::Start("127.0.0.1:0");
+  ASSERT_TRUE(view.ok()) << view.status();
+  (*view)->SetCameraHandler([](auto, auto, auto) { return std::string("{}"); });
+  const double before = VirtualMib();
+  for (int i = 0; i < 300; ++i) ASSERT_EQ(Get((*view)->port(), "/camera?azimuth=" + std::to_string(i)).rfind("HTTP/1.1 200", 0), 0u);
+  EXPECT_LT(VirtualMib(), before + 200) << "finished connections are joined (300 unjoined: ~2.4 GiB of stacks)";
 }
 
 TEST(LiveView, BadAddressesNameTheFlag) {
