@@ -17,15 +17,17 @@ std::vector<Vec3f> PolylineTangents(std::span<const Vec3f> line) {
   return t;
 }
 
-std::vector<Vec3f> TransportedNormals(std::span<const Vec3f> line, const Vec3f& first) {
-  const std::vector<Vec3f> tangents = PolylineTangents(line);
-  std::vector<Vec3f> normals(line.size());
-  if (line.empty()) return normals;
+namespace {
+
+// TransportedNormals along the given unit tangents.
+std::vector<Vec3f> TransportAlong(const std::vector<Vec3f>& tangents, const Vec3f& first) {
+  std::vector<Vec3f> normals(tangents.size());
+  if (tangents.empty()) return normals;
   Vec3f t = tangents[0];
   const Vec3f off = first - first.dot(t) * t;
   Vec3f normal = off.squaredNorm() > 1e-12f * std::max(first.squaredNorm(), 1e-30f) ? Vec3f(off.normalized())
                                                                                        : t.unitOrthogonal();
-  for (size_t i = 0; i < line.size(); ++i) {
+  for (size_t i = 0; i < tangents.size(); ++i) {
     const Vec3f& t_new = tangents[i];
     normal = Eigen::Quaternionf::FromTwoVectors(t, t_new) * normal;
     normal = (normal - normal.dot(t_new) * t_new).normalized();  // against rounding drift
@@ -35,12 +37,18 @@ std::vector<Vec3f> TransportedNormals(std::span<const Vec3f> line, const Vec3f& 
   return normals;
 }
 
+}  // namespace
+
+std::vector<Vec3f> TransportedNormals(std::span<const Vec3f> line, const Vec3f& first) {
+  return TransportAlong(PolylineTangents(line), first);
+}
+
 std::vector<Vec3f> StreamRibbonNormals(std::span<const Vec3f> line, std::span<const Vec3f> velocity,
                                        std::span<const Vec3f> vorticity) {
-  std::vector<Vec3f> normals = TransportedNormals(line);
+  const std::vector<Vec3f> tangents = PolylineTangents(line);
+  std::vector<Vec3f> normals = TransportAlong(tangents, Vec3f::Zero());
   const size_t n = line.size();
   if (velocity.size() != n || vorticity.size() != n || n < 2) return normals;
-  const std::vector<Vec3f> tangents = PolylineTangents(line);
   float top_speed = 0;
   for (const Vec3f& u : velocity) {
     if (u.allFinite()) top_speed = std::max(top_speed, u.norm());

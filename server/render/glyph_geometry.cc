@@ -281,12 +281,13 @@ void AppendRibbon(const std::vector<Vec3f>& line, const std::vector<Vec3f>& norm
   const std::vector<Vec3f> tangents = math::PolylineTangents(line);
   const std::vector<Vec3f> frame = normals.size() == n ? std::vector<Vec3f>() : math::TransportedNormals(line);
   Vec3f previous = Vec3f::Zero();
+  auto perpendicular = [](const Vec3f& v, const Vec3f& t) { return Vec3f(v - v.dot(t) * t); };
   for (size_t i = 0; i < n; ++i) {
     const Vec3f& t = tangents[i];
-    Vec3f normal = frame.empty() ? Vec3f(normals[i] - normals[i].dot(t) * t) : frame[i];
+    Vec3f normal = perpendicular(frame.empty() ? normals[i] : frame[i], t);
     // A given normal along the curve (or zero) says nothing: keep the previous one's direction.
-    if (normal.squaredNorm() < 1e-12f) normal = previous.squaredNorm() > 0 ? previous : t.unitOrthogonal();
-    normal = (normal - normal.dot(t) * t).normalized();
+    if (normal.squaredNorm() < 1e-12f) normal = perpendicular(previous.squaredNorm() > 0 ? previous : t.unitOrthogonal(), t);
+    normal.normalize();
     previous = normal;
     const Vec3f across = 0.5f * width * t.cross(normal);
     for (const float side : {-1.0f, 1.0f}) {

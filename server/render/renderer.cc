@@ -290,11 +290,16 @@ struct Renderer::Impl {
   size_t flush_triangles = 0;  // this frame's chunk size; 0: no chunks
   size_t unflushed = 0;        // triangles drawn since the last flush
 
-  void CountTowardsFlush(size_t triangles) {
-    unflushed += triangles;
-    if (unflushed >= flush_triangles) {
-      glFlush();
-      unflushed = 0;
+  // Calls draw(first, n) for the chunks of `step` items of [0, count); each returns the triangles
+  // it drew, which count towards the next flush.
+  template <class Draw>
+  void ForEachChunk(size_t count, size_t step, Draw&& draw) {
+    for (size_t at = 0; at < count; at += step) {
+      unflushed += draw(at, std::min(step, count - at));
+      if (flush_triangles > 0 && unflushed >= flush_triangles) {
+        glFlush();
+        unflushed = 0;
+      }
     }
   }
   // glDrawElements of `count` indices from index `first` of the bound element buffer; GL_LINES
@@ -303,11 +308,10 @@ struct Renderer::Impl {
     const size_t per_primitive = mode == GL_LINES ? 2 : 3, triangles_per_primitive = mode == GL_LINES ? 2 : 1;
     const size_t step =
         flush_triangles > 0 ? std::max<size_t>(1, flush_triangles / triangles_per_primitive) * per_primitive : count;
-    for (size_t at = 0; at < count; at += step) {
-      const size_t n = std::min(step, count - at);
+    ForEachChunk(count, step, [&](size_t at, size_t n) {
       glDrawElements(mode, static_cast<GLsizei>(n), GL_UNSIGNED_INT, reinterpret_cast<const void*>((first + at) * sizeof(GLuint)));
-      if (flush_triangles > 0) CountTowardsFlush(n / per_primitive * triangles_per_primitive);
-    }
+      return n / per_primitive * triangles_per_primitive;
+    });
   }
   // Impostor quads of instances [first, first + count) of `instance_vbo`, pulled by the vertex stage
   // (software rasterizers; `prog` is in use): per chunk of at most kPulledChunk, the chunk's part of
@@ -317,26 +321,24 @@ struct Renderer::Impl {
     const size_t step = flush_triangles > 0 ? std::clamp<size_t>(flush_triangles / 2, 1, kPulledChunk) : kPulledChunk;
     constexpr size_t kRecord = kGlyphInstanceFloats * sizeof(float);
     const size_t align = static_cast<size_t>(storage_alignment);
-    for (size_t at = 0; at < count; at += step) {
-      const size_t n = std::min(step, count - at);
+    ForEachChunk(count, step, [&](size_t at, size_t n) {
       const size_t byte = (first + at) * kRecord, from = byte / align * align;
       glBindBufferRange(GL_SHADER_STORAGE_BUFFER, 0, instance_vbo, static_cast<GLintptr>(from),
                         static_cast<GLsizeiptr>(byte - from + n * kRecord));
       SetUniform(prog, "u_inst_base", static_cast<int>((byte - from) / sizeof(float)));
       glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(n * 6), GL_UNSIGNED_INT, nullptr);
-      if (flush_triangles > 0) CountTowardsFlush(n * 2);
-    }
+      return n * 2;
+    });
   }
   // Instances [base, base + count) of a glyph unit of `index_count` triangle indices.
   void DrawInstances(GLsizei index_count, size_t count, size_t base) {
     const size_t triangles = static_cast<size_t>(index_count) / 3;
     const size_t step = flush_triangles > 0 ? std::max<size_t>(1, flush_triangles / std::max<size_t>(1, triangles)) : count;
-    for (size_t at = 0; at < count; at += step) {
-      const size_t n = std::min(step, count - at);
+    ForEachChunk(count, step, [&](size_t at, size_t n) {
       glDrawElementsInstancedBaseInstance(GL_TRIANGLES, index_count, GL_UNSIGNED_INT, nullptr, static_cast<GLsizei>(n),
                                           static_cast<GLuint>(base + at));
-      if (flush_triangles > 0) CountTowardsFlush(n * triangles);
-    }
+      return n * triangles;
+    });
   }
 
   std::vector<bool> subpixel_cull;  // per mesh, this frame: draw only the covering triangles

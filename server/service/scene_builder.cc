@@ -140,11 +140,9 @@ absl::StatusOr<render::Scene> BuildScene(SessionStore& sessions, const std::stri
       render::TriangleMesh mesh;
       mesh.name = object.name;
       mesh.positions = g.points;
-      if (const mesh::DataArray* n = g.FindPointArray("normals"); n && n->components == 3) {
+      if (const mesh::DataArray* n = Vector3Array(g, "normals")) {
         mesh.normals.resize(g.points.size());
-        for (size_t p = 0; p < mesh.normals.size(); ++p)
-          mesh.normals[p] =
-              Eigen::Vector3f(n->values[3 * p], n->values[3 * p + 1], n->values[3 * p + 2]);
+        for (size_t p = 0; p < mesh.normals.size(); ++p) mesh.normals[p] = VectorAt(*n, int64_t(p));
       }
       mesh.triangles.reserve(g.triangles.size());
       for (const auto& t : g.triangles)

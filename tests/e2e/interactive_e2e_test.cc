@@ -17,6 +17,7 @@
 
 #include "client/cpp/clearflow_client.h"
 #include "server/render/image.h"
+#include "tests/e2e/http_get.h"
 #include "tests/e2e/server_process.h"
 #include "tests/e2e/session_fixture.h"
 
@@ -319,7 +320,6 @@ TEST_F(InteractiveE2eTest, CliLiveViewStreamsTheFramesToABrowser) {
 // --control: the browser's camera moves become requests; the frame it watches changes; Ctrl-C
 // ends the CLI cleanly with its summary.
 TEST_F(InteractiveE2eTest, CliControlTurnsTheCameraFromTheBrowser) {
-  namespace asio = boost::asio;
   const int port = FreeLoopbackPort();
   const std::string cli = BinaryPath("clearflow"), address = server_->address(),
                     live = "127.0.0.1:" + std::to_string(port), out_file = (dir_ / "control.json").string();
@@ -328,26 +328,6 @@ TEST_F(InteractiveE2eTest, CliControlTurnsTheCameraFromTheBrowser) {
                                    "--live-view", live, "--control"};
   const pid_t pid = SpawnWithStdout(args, out_file);
   ASSERT_GT(pid, 0);
-  // One GET, or "" while the CLI is not listening yet.
-  auto get = [&](const std::string& path) {
-    asio::io_context io;
-    asio::ip::tcp::socket socket(io);
-    boost::system::error_code ec;
-    socket.connect(asio::ip::tcp::endpoint(asio::ip::make_address("127.0.0.1"), static_cast<unsigned short>(port)), ec);
-    std::string out;
-    if (ec) return out;
-    asio::write(socket, asio::buffer("GET " + path + " HTTP/1.1\r\n\r\n"), ec);
-    char buf[8192];
-    while (!ec) {
-      const size_t n = socket.read_some(asio::buffer(buf), ec);
-      out.append(buf, n);
-    }
-    return out;
-  };
-  auto body = [](const std::string& response) {
-    const size_t at = response.find("\r\n\r\n");
-    return at == std::string::npos ? std::string() : response.substr(at + 4);
-  };
   auto wait_for = [&](auto&& done) {
     for (int i = 0; i < 200; ++i) {
       if (done()) return true;
@@ -357,17 +337,17 @@ TEST_F(InteractiveE2eTest, CliControlTurnsTheCameraFromTheBrowser) {
   };
   std::string first;
   EXPECT_TRUE(wait_for([&] {
-    const std::string r = get("/frame.png");
-    if (r.rfind("HTTP/1.1 200", 0) == 0) first = body(r);
+    const std::string r = HttpGet(port, "/frame.png");
+    if (r.rfind("HTTP/1.1 200", 0) == 0) first = HttpBody(r);
     return !first.empty();
   })) << "no first frame";
-  const json start = json::parse(body(get("/camera")));
+  const json start = json::parse(HttpBody(HttpGet(port, "/camera")));
   EXPECT_EQ(start.at("azimuth").get<double>(), 30.0);
-  const json moved = json::parse(body(get("/camera?azimuth=120&elevation=10")));
+  const json moved = json::parse(HttpBody(HttpGet(port, "/camera?azimuth=120&elevation=10")));
   EXPECT_EQ(moved.at("azimuth").get<double>(), 120.0);
   EXPECT_EQ(moved.at("elevation").get<double>(), 10.0);
-  EXPECT_TRUE(wait_for([&] { return body(get("/frame.png")) != first; })) << "the view did not turn";
-  EXPECT_EQ(get("/camera?zoom=x").rfind("HTTP/1.1 400", 0), 0u);
+  EXPECT_TRUE(wait_for([&] { return HttpBody(HttpGet(port, "/frame.png")) != first; })) << "the view did not turn";
+  EXPECT_EQ(HttpGet(port, "/camera?zoom=x").rfind("HTTP/1.1 400", 0), 0u);
   kill(pid, SIGINT);
   int status = 0;
   ASSERT_EQ(waitpid(pid, &status, 0), pid);

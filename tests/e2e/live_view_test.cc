@@ -5,7 +5,6 @@
 
 #include <gtest/gtest.h>
 
-#include <boost/asio.hpp>
 #include <chrono>
 #include <fstream>
 #include <optional>
@@ -13,33 +12,10 @@
 #include <thread>
 #include <vector>
 
+#include "tests/e2e/http_get.h"
+
 namespace clearflow::testing {
 namespace {
-
-namespace asio = boost::asio;
-using asio::ip::tcp;
-
-// Sends `request` to the view and returns everything it answers until it closes the connection.
-std::string Fetch(int port, const std::string& request) {
-  asio::io_context io;
-  tcp::socket socket(io);
-  boost::system::error_code ec;
-  socket.connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), static_cast<unsigned short>(port)), ec);
-  if (!ec) asio::write(socket, asio::buffer(request), ec);
-  std::string out;
-  if (ec) return out;
-  char buf[4096];
-  for (;;) {
-    const size_t n = socket.read_some(asio::buffer(buf), ec);
-    out.append(buf, n);
-    if (ec) break;
-  }
-  return out;
-}
-
-std::string Get(int port, const std::string& path) {
-  return Fetch(port, "GET " + path + " HTTP/1.1\r\nHost: x\r\n\r\n");
-}
 
 TEST(LiveView, ServesThePageTheNewestFrameAndErrors) {
   auto view = client::LiveView::Start("127.0.0.1:0");
@@ -47,16 +23,16 @@ TEST(LiveView, ServesThePageTheNewestFrameAndErrors) {
   const int port = (*view)->port();
   ASSERT_GT(port, 0);
   EXPECT_EQ((*view)->url(), "http://127.0.0.1:" + std::to_string(port) + "/");
-  EXPECT_NE(Get(port, "/").find("<img id=\"view\" src=\"/stream\""), std::string::npos);
-  EXPECT_EQ(Get(port, "/frame.png").rfind("HTTP/1.1 404", 0), 0u);
+  EXPECT_NE(HttpGet(port, "/").find("<img id=\"view\" src=\"/stream\""), std::string::npos);
+  EXPECT_EQ(HttpGet(port, "/frame.png").rfind("HTTP/1.1 404", 0), 0u);
   (*view)->Publish("first frame");
   (*view)->Publish("second frame");
-  const std::string frame = Get(port, "/frame.png");
+  const std::string frame = HttpGet(port, "/frame.png");
   EXPECT_EQ(frame.rfind("HTTP/1.1 200 OK", 0), 0u) << frame;
   EXPECT_NE(frame.find("Content-Type: image/png"), std::string::npos);
   EXPECT_EQ(frame.substr(frame.size() - 12), "second frame");
-  EXPECT_EQ(Get(port, "/nope").rfind("HTTP/1.1 404", 0), 0u);
-  EXPECT_EQ(Fetch(port, "POST / HTTP/1.1\r\n\r\n").rfind("HTTP/1.1 405", 0), 0u);
+  EXPECT_EQ(HttpGet(port, "/nope").rfind("HTTP/1.1 404", 0), 0u);
+  EXPECT_EQ(HttpRequest(port, "POST / HTTP/1.1\r\n\r\n").rfind("HTTP/1.1 405", 0), 0u);
 }
 
 TEST(LiveView, StreamsEveryNewFrameUntilItCloses) {
@@ -65,7 +41,7 @@ TEST(LiveView, StreamsEveryNewFrameUntilItCloses) {
   const int port = (*view)->port();
   (*view)->Publish("frame 1");
   std::string stream;
-  std::thread viewer([&] { stream = Get(port, "/stream"); });
+  std::thread viewer([&] { stream = HttpGet(port, "/stream"); });
   // Publish a few more while the viewer reads, then close the view: the stream ends.
   for (int i = 2; i <= 4; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -92,21 +68,21 @@ TEST(LiveView, CameraMovesReachTheHandler) {
   auto view = client::LiveView::Start("127.0.0.1:0");
   ASSERT_TRUE(view.ok()) << view.status();
   const int port = (*view)->port();
-  EXPECT_EQ(Get(port, "/camera").rfind("HTTP/1.1 404", 0), 0u) << "no handler: watch only";
+  EXPECT_EQ(HttpGet(port, "/camera").rfind("HTTP/1.1 404", 0), 0u) << "no handler: watch only";
   std::vector<std::string> calls;
   (*view)->SetCameraHandler([&](std::optional<double> az, std::optional<double> el, std::optional<double> zoom) {
     auto text = [](std::optional<double> v) { return v ? std::to_string(int(*v)) : std::string("-"); };
     calls.push_back(text(az) + " " + text(el) + " " + text(zoom));
     return std::string("{\"azimuth\": 1}");
   });
-  const std::string answer = Get(port, "/camera?azimuth=120&zoom=2");
+  const std::string answer = HttpGet(port, "/camera?azimuth=120&zoom=2");
   EXPECT_EQ(answer.rfind("HTTP/1.1 200 OK", 0), 0u) << answer;
   EXPECT_NE(answer.find("application/json"), std::string::npos);
   EXPECT_EQ(answer.substr(answer.size() - 14), "{\"azimuth\": 1}");
-  Get(port, "/camera");
-  EXPECT_EQ(Get(port, "/camera?zoom=big").rfind("HTTP/1.1 400", 0), 0u);
-  EXPECT_NE(Get(port, "/camera?tilt=3").find("'tilt=3'"), std::string::npos);
-  EXPECT_EQ(Get(port, "/camera?elevation=nan").rfind("HTTP/1.1 400", 0), 0u);
+  HttpGet(port, "/camera");
+  EXPECT_EQ(HttpGet(port, "/camera?zoom=big").rfind("HTTP/1.1 400", 0), 0u);
+  EXPECT_NE(HttpGet(port, "/camera?tilt=3").find("'tilt=3'"), std::string::npos);
+  EXPECT_EQ(HttpGet(port, "/camera?elevation=nan").rfind("HTTP/1.1 400", 0), 0u);
   ASSERT_EQ(calls.size(), 2u);
   EXPECT_EQ(calls[0], "120 - 2");
   EXPECT_EQ(calls[1], "- - -");
@@ -128,7 +104,7 @@ TEST(LiveView, ManyCameraMovesLeaveNoThreadsBehind) {
   ASSERT_TRUE(view.ok()) << view.status();
   (*view)->SetCameraHandler([](auto, auto, auto) { return std::string("{}"); });
   const double before = VirtualMib();
-  for (int i = 0; i < 300; ++i) ASSERT_EQ(Get((*view)->port(), "/camera?azimuth=" + std::to_string(i)).rfind("HTTP/1.1 200", 0), 0u);
+  for (int i = 0; i < 300; ++i) ASSERT_EQ(HttpGet((*view)->port(), "/camera?azimuth=" + std::to_string(i)).rfind("HTTP/1.1 200", 0), 0u);
   EXPECT_LT(VirtualMib(), before + 200) << "finished connections are joined (300 unjoined: ~2.4 GiB of stacks)";
 }
 
