@@ -38,6 +38,16 @@ if(CLEARFLOW_WERROR)
 endif()
 add_library(clearflow::warnings ALIAS clearflow_warnings)
 
+# CLEARFLOW_SANITIZE=address,undefined (deploy/test.sh builds it into build-asan/): every target,
+# tests included, is instrumented; any report halts the process, so a test with undefined
+# behaviour or a bad access fails instead of printing and passing.
+set(CLEARFLOW_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list (e.g. address,undefined)")
+if(CLEARFLOW_SANITIZE)
+  add_compile_options(-fsanitize=${CLEARFLOW_SANITIZE} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${CLEARFLOW_SANITIZE})
+endif()
+
 include(cmake/ClearFlowTest.cmake)
 
 add_subdirectory(common)

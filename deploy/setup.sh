@@ -3,6 +3,8 @@
 # and builds the project into build/ (binaries in build/bin/).
 #   deploy/setup.sh            install + configure + build (Release)
 #   deploy/setup.sh --no-build install only
+# CLEARFLOW_SANITIZE=address,undefined builds an instrumented tree into build-asan/ instead
+# (RelWithDebInfo); CLEARFLOW_BUILD_DIR overrides the folder either way.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
@@ -31,9 +33,16 @@ fi
 
 [ "${1:-}" = "--no-build" ] && exit 0
 
-build_type="${CLEARFLOW_BUILD_TYPE:-Release}"
+sanitize="${CLEARFLOW_SANITIZE:-}"
+if [ -n "$sanitize" ]; then
+  build_dir="${CLEARFLOW_BUILD_DIR:-$here/build-asan}"
+  build_type="${CLEARFLOW_BUILD_TYPE:-RelWithDebInfo}"
+else
+  build_dir="${CLEARFLOW_BUILD_DIR:-$here/build}"
+  build_type="${CLEARFLOW_BUILD_TYPE:-Release}"
+fi
 werror="OFF"
 [ -n "${CI:-}" ] && werror="ON"
-cmake -S "$here" -B "$here/build" -G Ninja -DCMAKE_BUILD_TYPE="$build_type" \
-  -DCLEARFLOW_WERROR="$werror" >/dev/null
-cmake --build "$here/build" -j "${CLEARFLOW_JOBS:-2}"
+cmake -S "$here" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE="$build_type" \
+  -DCLEARFLOW_WERROR="$werror" -DCLEARFLOW_SANITIZE="$sanitize" >/dev/null
+cmake --build "$build_dir" -j "${CLEARFLOW_JOBS:-2}"

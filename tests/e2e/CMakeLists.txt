@@ -12,12 +12,12 @@ add_dependencies(clearflow_e2e_tests clearflow-server clearflow)
 add_test(NAME python_client_e2e
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_client_test.py
                  ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/../shared/data)
-set_tests_properties(python_client_e2e PROPERTIES LABELS e2e TIMEOUT 300)
+set_tests_properties(python_client_e2e PROPERTIES LABELS e2e TIMEOUT 300 SKIP_RETURN_CODE 77)
 
 add_test(NAME python_batch_example_e2e
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_batch_test.py
                  ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-set_tests_properties(python_batch_example_e2e PROPERTIES LABELS e2e TIMEOUT 300)
+set_tests_properties(python_batch_example_e2e PROPERTIES LABELS e2e TIMEOUT 300 SKIP_RETURN_CODE 77)
 
 # Request ids, progress, cancellation, the job queue, logs and drain (a server of their own
 # with --workers 1).
@@ -31,12 +31,12 @@ add_dependencies(clearflow_operations_e2e_tests clearflow-server clearflow)
 add_test(NAME python_progress_e2e
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_progress_test.py
                  ${PROJECT_BINARY_DIR})
-set_tests_properties(python_progress_e2e PROPERTIES LABELS e2e TIMEOUT 300)
+set_tests_properties(python_progress_e2e PROPERTIES LABELS e2e TIMEOUT 300 SKIP_RETURN_CODE 77)
 
 add_test(NAME python_family_e2e
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_family_test.py
                  ${PROJECT_BINARY_DIR})
-set_tests_properties(python_family_e2e PROPERTIES LABELS e2e TIMEOUT 300)
+set_tests_properties(python_family_e2e PROPERTIES LABELS e2e TIMEOUT 300 SKIP_RETURN_CODE 77)
 
 # The live view page's script under Node with a fake DOM and fetch, where Node is installed.
 find_program(CLEARFLOW_NODE node)

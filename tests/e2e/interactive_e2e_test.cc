@@ -20,6 +20,7 @@
 #include "tests/e2e/http_get.h"
 #include "tests/e2e/server_process.h"
 #include "tests/e2e/session_fixture.h"
+#include "tests/renderer_requirement.h"
 
 extern char** environ;
 
@@ -55,8 +56,8 @@ class InteractiveE2eTest : public SessionFixture<InteractiveE2eTest> {
     probe.set_width(16);
     probe.set_height(16);
     auto r = client_->Render(probe);
-    if (!r.ok() && r.status().code() == absl::StatusCode::kUnavailable)
-      GTEST_SKIP() << "server has no EGL renderer: " << r.status();
+    if (!r.ok() && testing::SaysNoRenderer(r.status().message()))
+      CLEARFLOW_SKIP_WITHOUT_RENDERER(r.status().ToString());
     ASSERT_TRUE(r.ok()) << r.status();
   }
 

@@ -14,6 +14,7 @@
 #include "client/cpp/clearflow_client.h"
 #include "tests/e2e/server_process.h"
 #include "tests/e2e/session_fixture.h"
+#include "tests/renderer_requirement.h"
 
 namespace clearflow::testing {
 namespace {
@@ -40,7 +41,8 @@ class LiveInteractE2eTest : public SessionFixture<LiveInteractE2eTest> {
     while (stream->Read(&frame)) {
     }
     const absl::Status s = stream->Finish();
-    if (s.code() == absl::StatusCode::kUnavailable) GTEST_SKIP() << s;
+    if (s.code() == absl::StatusCode::kUnavailable && testing::SaysNoRenderer(s.message()))
+      CLEARFLOW_SKIP_WITHOUT_RENDERER(s.ToString());
     ASSERT_TRUE(s.ok()) << s;
   }
 

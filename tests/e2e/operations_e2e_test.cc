@@ -21,6 +21,7 @@
 
 #include "client/cpp/clearflow_client.h"
 #include "tests/e2e/cli_suite.h"
+#include "tests/renderer_requirement.h"
 
 namespace clearflow::testing {
 namespace {
@@ -314,8 +315,8 @@ TEST_F(OperationsE2eTest, LiveRecomputationWaitsForTheSessionsEarlierCall) {
   ASSERT_EQ(first.wait_for(60s), std::future_status::ready);
   if (!first.get()) {  // only acceptable reason: a server without an EGL renderer
     const absl::Status s = stream->Finish();
-    ASSERT_EQ(s.code(), absl::StatusCode::kUnavailable) << s;
-    GTEST_SKIP() << s;
+    ASSERT_TRUE(testing::SaysNoRenderer(s.message())) << s;
+    CLEARFLOW_SKIP_WITHOUT_RENDERER(s.ToString());
   }
   EXPECT_EQ(frame.request_id(), 7u);
   ASSERT_EQ(frame.recomputed_size(), 1);

@@ -15,6 +15,7 @@ SOURCE = sys.argv[2] if len(sys.argv) > 2 else "."
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 from python_server import ServerProcess  # noqa: E402
+from renderer_requirement import main, skip_without_renderer  # noqa: E402
 
 EXAMPLE = os.path.join(SOURCE, "client", "python", "examples", "batch.py")
 
@@ -49,7 +50,8 @@ class BatchExampleTest(unittest.TestCase):
                 self.assertEqual(len(vti), summary["field_vti_bytes"])
                 self.assertIn(b'Name="lambda2"', vti)
                 if "render_skipped" in summary:
-                    self.skipTest(f"server has no EGL renderer: {summary['render_skipped']}")
+                    if not skip_without_renderer(self, summary["render_skipped"]):
+                        self.fail(f"render failed: {summary['render_skipped']}")
                 views = [os.path.join(out, f"view_{a:03d}.png") for a in (0, 120, 240)]
                 self.assertEqual([os.path.basename(p) for p in summary["views"]],
                                  [os.path.basename(p) for p in views])
@@ -64,4 +66,4 @@ class BatchExampleTest(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    unittest.main(argv=[sys.argv[0]])
+    main()

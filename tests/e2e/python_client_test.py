@@ -3,8 +3,8 @@
 
 Every call's happy path with a property that breaks if the call is wrong, and one asserted
 error code per call (bad arguments -> INVALID_ARGUMENT naming the field, unknown names ->
-NOT_FOUND). Render-dependent checks skip when the server answers UNAVAILABLE (no EGL);
-Interact/ImportObject checks skip while the server answers UNIMPLEMENTED.
+NOT_FOUND). Render-dependent checks skip only when the server says it has no renderer, and
+fail instead under CLEARFLOW_REQUIRE_RENDERER=1 (renderer_requirement.py).
 
 Run by ctest as: /usr/bin/python3 python_client_test.py BUILD_DIR [SHARED_DATA_DIR]
 """
@@ -25,6 +25,7 @@ import grpc  # noqa: E402
 import clearflow  # noqa: E402
 from clearflow import Camera, RenderItem, View  # noqa: E402
 from python_server import ServerProcess  # noqa: E402
+from renderer_requirement import main, skip_without_renderer  # noqa: E402
 
 SADDLE = "builtin/saddle"
 SEEDS = [(0.1, 0.2, 0.3), (-0.5, 0.5, 0.0), (0.0, -0.3, 0.6)]
@@ -84,7 +85,7 @@ class ClientTestBase(unittest.TestCase):
             return session.render(items, **kwargs)
         except clearflow.ClearFlowError as e:
             if e.code == Code.UNAVAILABLE:
-                self.skipTest(f"server has no EGL renderer: {e.message}")
+                skip_without_renderer(self, e.message)
             raise
 
 
@@ -271,6 +272,7 @@ class SessionCallsTest(ClientTestBase):
             self.assertNotEqual(a.name, b.name)
             self.assertEqual(sorted(o.name for o in a.objects()), sorted(names["a"]))
             self.assertEqual(sorted(o.name for o in b.objects()), sorted(names["b"]))
+            self.render_or_skip(a, [names["a"][0]], width=16, height=16)  # renderer present?
             # a's object drawn in b is refused without rendering anything.
             with self.assertError(Code.INVALID_ARGUMENT, "not in session"):
                 b.render([names["a"][0]], width=32, height=32)
@@ -283,12 +285,7 @@ class SessionCallsTest(ClientTestBase):
     def test_import_object_round_trip(self):
         with self.client.session() as a, self.client.session() as b:
             lines = a.streamlines(SADDLE, SEEDS, step=0.05)
-            try:
-                info = b.import_object(lines.vtp, dataset="from a")
-            except clearflow.ClearFlowError as e:
-                if e.code == Code.UNIMPLEMENTED:
-                    self.skipTest("server does not implement ImportObject yet")
-                raise
+            info = b.import_object(lines.vtp, dataset="from a")
             self.assertEqual(info.kind, "imported")
             self.assertEqual(info.dataset, "from a")
             self.assertEqual(info.lines, 3)
@@ -379,8 +376,8 @@ class RenderCallsTest(ClientTestBase):
         try:
             frames = list(self.session.interact(views(), items=[item]))
         except clearflow.ClearFlowError as e:
-            if e.code in (Code.UNIMPLEMENTED, Code.UNAVAILABLE):
-                self.skipTest(f"Interact: {e.code.name}")
+            if e.code == Code.UNAVAILABLE:
+                skip_without_renderer(self, e.message)
             raise
         self.assertGreaterEqual(len(frames), 1)
         self.assertEqual(len(frames) + sum(f.dropped for f in frames), len(sizes))
@@ -392,9 +389,10 @@ class RenderCallsTest(ClientTestBase):
             self.assertEqual(png_size(f.png), (f.width, f.height))
 
     def test_interact_errors(self):
+        self.render_or_skip(self.session, self.lines, width=16, height=16)  # renderer present?
         with self.assertError(Code.INVALID_ARGUMENT, "interact request 2"):
             list(self.session.interact([View(items=[self.lines]), 42]))
 
 
 if __name__ == "__main__":
-    unittest.main(argv=[sys.argv[0]])
+    main()

@@ -17,6 +17,7 @@ import grpc  # noqa: E402
 import clearflow  # noqa: E402
 from clearflow import Live, RenderItem, TimeRange, View  # noqa: E402
 from python_server import ServerProcess  # noqa: E402
+from renderer_requirement import main, skip_without_renderer  # noqa: E402
 
 GYRE = "builtin/double_gyre"
 Code = grpc.StatusCode
@@ -92,7 +93,7 @@ class FamilyTest(unittest.TestCase):
                 list(s.interact(views[:1]))  # a stream of one request: can the server draw?
             except clearflow.ClearFlowError as error:
                 if error.code == Code.UNAVAILABLE:
-                    self.skipTest(f"no EGL renderer: {error.message}")
+                    skip_without_renderer(self, error.message)
                 raise
             # Requests may be coalesced (latest wins); the changes they carried are not lost.
             frames = list(s.interact(views))
@@ -105,4 +106,4 @@ class FamilyTest(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    unittest.main(argv=sys.argv[:1], verbosity=2)
+    main()

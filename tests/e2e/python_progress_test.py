@@ -16,6 +16,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import grpc  # noqa: E402
 import clearflow  # noqa: E402
 from python_server import ServerProcess  # noqa: E402
+from renderer_requirement import main  # noqa: E402
 
 Code = grpc.StatusCode
 
@@ -133,4 +134,4 @@ class ProgressTest(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    unittest.main(argv=sys.argv[:1], verbosity=2)
+    main()

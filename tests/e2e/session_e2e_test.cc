@@ -11,6 +11,7 @@
 #include "client/cpp/clearflow_client.h"
 #include "server/render/image.h"
 #include "tests/e2e/cli_suite.h"
+#include "tests/renderer_requirement.h"
 
 namespace clearflow::testing {
 namespace {
@@ -76,8 +77,7 @@ TEST_F(SessionE2eTest, RenderWritesPngShowingTheObject) {
       Cli({"--json", "render", "--session", s, "--item", lines + ":speed:YlOrRd", "--item",
            surface.at("object").get<std::string>() + ":time:Blues:0.6", "--legend", "--width",
            "320", "--height", "240", "--pick", "160,120", "--out", Path("scene.png")});
-  if (r.exit_code == 1 && r.err.find("UNAVAILABLE") != std::string::npos)
-    GTEST_SKIP() << "server has no EGL renderer: " << r.err;
+  if (r.exit_code == 1 && testing::SaysNoRenderer(r.err)) CLEARFLOW_SKIP_WITHOUT_RENDERER(r.err);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json out = json::parse(r.out);
   EXPECT_EQ(out.at("width"), 320);
@@ -125,8 +125,7 @@ TEST_F(SessionE2eTest, RibbonsDrawStreamlinesAsBands) {
   };
   CommandResult r = Cli({"render", "--session", s, "--item", lines + ":speed:YlOrRd", "--ribbons", "--width", "320",
                          "--height", "240", "--out", Path("ribbons.png")});
-  if (r.exit_code == 1 && r.err.find("UNAVAILABLE") != std::string::npos)
-    GTEST_SKIP() << "server has no EGL renderer: " << r.err;
+  if (r.exit_code == 1 && testing::SaysNoRenderer(r.err)) CLEARFLOW_SKIP_WITHOUT_RENDERER(r.err);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   r = Cli({"render", "--session", s, "--item", lines + ":speed:YlOrRd", "--width", "320", "--height", "240", "--out",
            Path("tubes.png")});
@@ -230,8 +229,8 @@ TEST_F(StreamLimitE2eTest, OneStreamTooManyIsRefusedNamingTheFlag) {
   v1::Frame frame;
   if (!open->Read(&frame)) {
     const absl::Status s = open->Finish();
-    ASSERT_EQ(s.code(), absl::StatusCode::kUnavailable) << s;
-    GTEST_SKIP() << s;  // no EGL renderer here
+    ASSERT_TRUE(testing::SaysNoRenderer(s.message())) << s;
+    CLEARFLOW_SKIP_WITHOUT_RENDERER(s.ToString());
   }
   {
     auto extra = c.Interact();

@@ -233,7 +233,7 @@ TEST(StrainGlyph, AxesFollowEigenvectorsAndCompressionShrinks) {
 }
 
 TEST(RenderThread, RunsJobsOnItsThread) {
-  if (SharedRenderer() == nullptr) GTEST_SKIP() << "no EGL";
+  if (SharedRenderer() == nullptr) CLEARFLOW_SKIP_WITHOUT_RENDERER(SharedRendererError());
   auto rt = render::RenderThread::Start();
   ASSERT_TRUE(rt.ok()) << rt.status();
   EXPECT_FALSE((*rt)->info().gl_renderer.empty());

@@ -38,13 +38,26 @@ void WritePng(const fs::path& path, const render::Image& image) {
 
 }  // namespace
 
+namespace {
+std::string& RendererError() {
+  static std::string error;
+  return error;
+}
+}  // namespace
+
+const std::string& SharedRendererError() { return RendererError(); }
+
 render::Renderer* SharedRenderer() {
   static bool tried = false;
   if (!tried) {
     tried = true;
     auto r = render::Renderer::Create();
-    if (r.ok()) Holder() = std::move(*r);
-    else std::fprintf(stderr, "renderer unavailable: %s\n", std::string(r.status().message()).c_str());
+    if (r.ok()) {
+      Holder() = std::move(*r);
+    } else {
+      RendererError() = std::string(r.status().message());
+      std::fprintf(stderr, "renderer unavailable: %s\n", SharedRendererError().c_str());
+    }
   }
   return Holder().get();
 }
