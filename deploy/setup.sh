@@ -44,5 +44,6 @@ fi
 werror="OFF"
 [ -n "${CI:-}" ] && werror="ON"
 cmake -S "$here" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE="$build_type" \
-  -DCLEARFLOW_WERROR="$werror" -DCLEARFLOW_SANITIZE="$sanitize" >/dev/null
+  -DCLEARFLOW_WERROR="$werror" -DCLEARFLOW_SANITIZE="$sanitize" \
+  -DCLEARFLOW_BUILD_BENCH="$([ -n "$sanitize" ] && echo OFF || echo ON)" >/dev/null
 cmake --build "$build_dir" -j "${CLEARFLOW_JOBS:-2}"

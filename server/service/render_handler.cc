@@ -30,9 +30,6 @@ grpc::Status ClearFlowServiceImpl::Render(grpc::ServerContext* context,
 
 absl::Status ClearFlowServiceImpl::HandleRender(const v1::RenderRequest& request,
                                                 v1::RenderResponse& response, Call* call) {
-  if (!renderer_)
-    return absl::UnavailableError(absl::StrCat("this server has no EGL renderer: ",
-                                               renderer_error_));
   ASSIGN_OR_RETURN(const auto size, ImageSize(request.width(), request.height()));
   const auto [width, height] = size;
   if (request.items_size() == 0)
@@ -51,6 +48,10 @@ absl::Status ClearFlowServiceImpl::HandleRender(const v1::RenderRequest& request
   settings.silhouettes = request.silhouettes();
   std::vector<std::pair<int, int>> picks;
   for (const v1::Pixel& p : request.pick()) picks.emplace_back(int(p.x()), int(p.y()));
+  // Checked after the request: a bad request names its field whether or not this server draws.
+  if (!renderer_)
+    return absl::UnavailableError(absl::StrCat("this server has no EGL renderer: ",
+                                               renderer_error_));
 
   RETURN_IF_ERROR(Stage(call, "render", 0.2, 0.8));
   const auto start = Clock::now();

@@ -278,6 +278,16 @@ TEST_F(OperationsE2eTest, FullQueueAnswersResourceExhausted) {
 // (which needs the live streamlines) cannot come; it comes once that call is cancelled.
 TEST_F(OperationsE2eTest, LiveRecomputationWaitsForTheSessionsEarlierCall) {
   client::ClearFlowClient a(server_->address(), 120s), b(server_->address(), 120s);
+  {  // Can this server draw? An empty first request is refused, or the stream has no renderer.
+    auto probe = b.Interact();
+    probe->Write(v1::InteractRequest());
+    probe->WritesDone();
+    v1::Frame ignored;
+    while (probe->Read(&ignored)) {
+    }
+    const absl::Status s = probe->Finish();
+    if (SaysNoRenderer(s.message())) CLEARFLOW_SKIP_WITHOUT_RENDERER(s.ToString());
+  }
   const std::string session = NewSession(a);
   a.SetRequestId("strand-a");
   // Well beyond the 1.5 s below (it is cancelled then): LongStreamlines alone sometimes ended within
