@@ -2,7 +2,6 @@
 
 #include <charconv>
 #include <cmath>
-#include <filesystem>
 #include <map>
 #include <vector>
 
@@ -65,10 +64,11 @@ std::vector<std::string> SplitVectors(absl::string_view s) {
 
 }  // namespace
 
-absl::StatusOr<field::Snapshot> ReadNrrd(const std::string& path) {
-  absl::StatusOr<std::string> file = ReadFileBytes(path);
+absl::StatusOr<field::Snapshot> ReadNrrd(const std::string& path, const FileScope& scope) {
+  absl::StatusOr<std::string> file = scope.ReadBytes(path);
   if (!file.ok()) return file.status();
-  ByteCursor c(*file, path, 0, true);
+  const std::string name = scope.Name(path);  // how messages call the header
+  ByteCursor c(*file, name, 0, true);
   const absl::string_view magic = c.ReadLine();
   if (!absl::StartsWith(magic, "NRRD000") || magic.size() != 8 || magic[7] < '1' || magic[7] > '5')
     return c.ErrorAt(0, absl::StrCat("expected the magic NRRD0001 ... NRRD0005, got \"",
@@ -217,7 +217,7 @@ absl::StatusOr<field::Snapshot> ReadNrrd(const std::string& path) {
     return c.ErrorAt(c.offset(),
                      "the header has no \"endian:\" field, needed for multi-byte types");
   }
-  std::string data_path = path;
+  std::string data_name = name;
   std::string detached;
   absl::string_view data = absl::string_view(*file).substr(c.position());
   size_t data_base = c.offset();
@@ -225,13 +225,20 @@ absl::StatusOr<field::Snapshot> ReadNrrd(const std::string& path) {
     if (f->value == "LIST" || Words(f->value).size() > 1)
       return c.ErrorAt(f->offset,
                        "multi-file data (\"data file: LIST\" or a format string) is not supported");
-    std::filesystem::path p(f->value);
-    if (p.is_relative()) p = std::filesystem::path(path).parent_path() / p;
-    data_path = p.string();
-    absl::StatusOr<std::string> bytes = ReadFileBytes(data_path);
+    // Through the scope: confined to the data root, the data file must resolve inside it.
+    absl::StatusOr<std::string> data_path = scope.Resolve(path, f->value);
+    if (!data_path.ok())
+      return absl::Status(
+          data_path.status().code(),
+          c.ErrorAt(f->offset, absl::StrCat("data file ", scope.Quote(f->value), " ",
+                                            data_path.status().message()))
+              .message());
+    absl::StatusOr<std::string> bytes = scope.ReadBytes(*data_path);
     if (!bytes.ok())
-      return absl::NotFoundError(
-          absl::StrCat(path, ": data file \"", f->value, "\": ", bytes.status().message()));
+      return absl::Status(bytes.status().code(),
+                          absl::StrCat(name, ": data file ", scope.Quote(f->value), ": ",
+                                       bytes.status().message()));
+    data_name = scope.Name(*data_path);
     detached = *std::move(bytes);
     data = detached;
     data_base = 0;
@@ -239,7 +246,7 @@ absl::StatusOr<field::Snapshot> ReadNrrd(const std::string& path) {
     return c.Error(
         "the header ends without the blank line before attached data, and has no \"data file:\"");
   }
-  ByteCursor d(data, data_path, data_base, ascii);
+  ByteCursor d(data, data_name, data_base, ascii);
   int64_t line_skip = 0, byte_skip = 0;
   if (const Field* f = get("line skip");
       f && (!absl::SimpleAtoi(f->value, &line_skip) || line_skip < 0))
@@ -306,9 +313,9 @@ absl::StatusOr<field::Snapshot> ReadNrrd(const std::string& path) {
   else
     a.name = components == 1 ? "scalars" : components == 3 ? "velocity" : "tensors";
   a.values = std::move(values);
-  if (absl::Status s = CheckFinite(a, path); !s.ok()) return s;
+  if (absl::Status s = CheckFinite(a, name); !s.ok()) return s;
   snap.arrays.push_back(std::move(a));
-  if (absl::Status s = FinishSnapshot(snap, path); !s.ok()) return s;
+  if (absl::Status s = FinishSnapshot(snap, name); !s.ok()) return s;
   return snap;
 }
 

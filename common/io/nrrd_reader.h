@@ -7,6 +7,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "common/field/snapshot.h"
+#include "common/io/file_scope.h"
 
 namespace clearflow::io {
 
@@ -14,7 +15,11 @@ namespace clearflow::io {
 // vector or tensor (components fastest, as NRRD stores them). Spacing comes from "spacings" or
 // from axis-aligned "space directions" (anything rotated or negative is rejected), the origin
 // from "space origin". The array is named by "content:", else "scalars", "velocity" or
-// "tensors". Errors name the file (header or data file), the byte offset and line.
-absl::StatusOr<field::Snapshot> ReadNrrd(const std::string& path);
+// "tensors". A detached header's "data file:" is resolved through `scope` (relative to the
+// header's folder; confined, it must lead inside the data root, else InvalidArgument naming
+// the field). Errors name the file (header or data file, by scope.Name), the byte offset and
+// line.
+absl::StatusOr<field::Snapshot> ReadNrrd(const std::string& path,
+                                         const FileScope& scope = FileScope());
 
 }  // namespace clearflow::io

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <set>
 
 #include "absl/strings/numbers.h"
@@ -12,20 +11,20 @@
 
 namespace clearflow::io {
 
-absl::StatusOr<std::vector<PvdEntry>> ParsePvd(absl::string_view bytes, const std::string& path) {
-  absl::StatusOr<XmlDocument> doc = ParseXml(bytes, path);
+absl::StatusOr<std::vector<PvdEntry>> ParsePvd(absl::string_view bytes, const std::string& path,
+                                               const FileScope& scope) {
+  const std::string name = scope.Name(path);  // how messages call the .pvd
+  absl::StatusOr<XmlDocument> doc = ParseXml(bytes, name);
   if (!doc.ok()) return doc.status();
   const XmlElement& root = doc->root;
   const std::string* type = root.Attribute("type");
   if (root.name != "VTKFile" || !type || *type != "Collection")
-    return FileError(path, root.offset, "expected <VTKFile type=\"Collection\">");
+    return FileError(name, root.offset, "expected <VTKFile type=\"Collection\">");
   const XmlElement* collection = root.Child("Collection");
-  if (!collection) return FileError(path, root.offset, "VTKFile has no <Collection>");
-  std::error_code ec;
-  std::filesystem::path dir =
-      std::filesystem::absolute(std::filesystem::path(path), ec).parent_path();
+  if (!collection) return FileError(name, root.offset, "VTKFile has no <Collection>");
   struct Located {
     PvdEntry entry;
+    std::string file;  // as written
     size_t offset;
   };
   std::vector<Located> all;
@@ -35,28 +34,26 @@ absl::StatusOr<std::vector<PvdEntry>> ParsePvd(absl::string_view bytes, const st
     const std::string* t = ds->Attribute("timestep");
     const std::string* file = ds->Attribute("file");
     if (!file || file->empty())
-      return FileError(path, ds->offset, "<DataSet> has no file attribute");
+      return FileError(name, ds->offset, "<DataSet> has no file attribute");
     if (!t) {
       // ParaView writes timestep for every entry of a series; a lone entry may omit it.
       e.time = 0.0;
     } else if (!absl::SimpleAtod(*t, &e.time) || !std::isfinite(e.time)) {
-      return FileError(path, ds->offset,
+      return FileError(name, ds->offset,
                        absl::StrCat("<DataSet> timestep=\"", *t, "\" is not a finite number"));
     }
     if (const std::string* p = ds->Attribute("part"); p && !p->empty()) {
       if (!absl::SimpleAtoi(*p, &e.part) || e.part < 0)
-        return FileError(path, ds->offset,
+        return FileError(name, ds->offset,
                          absl::StrCat("<DataSet> part=\"", *p, "\" must be an integer >= 0"));
     }
-    std::filesystem::path f(*file);
-    e.path = (f.is_absolute() ? f : dir / f).lexically_normal().string();
     parts.insert(e.part);
-    all.push_back({std::move(e), ds->offset});
+    all.push_back({std::move(e), *file, ds->offset});
   }
-  if (all.empty()) return FileError(path, collection->offset, "<Collection> has no <DataSet>");
+  if (all.empty()) return FileError(name, collection->offset, "<Collection> has no <DataSet>");
   const int keep = parts.count(0) ? 0 : *parts.begin();
   if (parts.size() > 1 && !parts.count(0))
-    return FileError(path, collection->offset,
+    return FileError(name, collection->offset,
                      "the collection has several parts but no part 0; which to read is ambiguous");
   std::vector<Located> kept;
   for (Located& l : all)
@@ -67,21 +64,26 @@ absl::StatusOr<std::vector<PvdEntry>> ParsePvd(absl::string_view bytes, const st
   for (size_t i = 0; i < kept.size(); ++i) {
     if (i > 0 && kept[i].entry.time == kept[i - 1].entry.time)
       return FileError(
-          path, kept[i].offset,
-          absl::StrCat("two DataSets of part ", keep, " have timestep ", kept[i].entry.time, " (\"",
-                       out.back().path, "\" and \"", kept[i].entry.path, "\")"));
-    if (!std::filesystem::is_regular_file(kept[i].entry.path, ec))
-      return absl::NotFoundError(absl::StrCat(path, ": byte ", kept[i].offset, ": DataSet file \"",
-                                              kept[i].entry.path, "\" does not exist"));
+          name, kept[i].offset,
+          absl::StrCat("two DataSets of part ", keep, " have timestep ", kept[i].entry.time, " (",
+                       scope.Quote(kept[i - 1].file), " and ", scope.Quote(kept[i].file), ")"));
+    // Every step goes through the scope: confined, it must resolve inside the data root.
+    absl::StatusOr<std::string> resolved = scope.Resolve(path, kept[i].file);
+    if (!resolved.ok())
+      return absl::Status(resolved.status().code(),
+                          absl::StrCat(name, ": byte ", kept[i].offset, ": <DataSet> file=",
+                                       scope.Quote(kept[i].file), " ",
+                                       resolved.status().message()));
+    kept[i].entry.path = *std::move(resolved);
     out.push_back(std::move(kept[i].entry));
   }
   return out;
 }
 
-absl::StatusOr<std::vector<PvdEntry>> ReadPvd(const std::string& path) {
-  absl::StatusOr<std::string> bytes = ReadFileBytes(path);
+absl::StatusOr<std::vector<PvdEntry>> ReadPvd(const std::string& path, const FileScope& scope) {
+  absl::StatusOr<std::string> bytes = scope.ReadBytes(path);
   if (!bytes.ok()) return bytes.status();
-  return ParsePvd(*bytes, path);
+  return ParsePvd(*bytes, path, scope);
 }
 
 }  // namespace clearflow::io

@@ -2,6 +2,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/match.h"
+#include "common/io/contained_path.h"
 
 namespace clearflow::server {
 
@@ -35,21 +36,23 @@ absl::StatusOr<fs::path> ResolveDataRootName(const fs::path& root, absl::string_
                                             "' not found: the server has no --data-root"));
   std::error_code ec;
   const fs::path canonical_root = fs::canonical(root, ec);
-  if (ec) return absl::NotFoundError(absl::StrCat("data root ", root.string(), ": ", ec.message()));
-  const fs::path candidate = fs::weakly_canonical(canonical_root / relative, ec);
-  if (ec || !fs::is_regular_file(candidate, ec))
-    return absl::NotFoundError(absl::StrCat("dataset '", name, "' not found under the data root"));
-  // A symlink inside the root may point anywhere: compare the resolved path with the root.
-  const auto [root_end, unused] =
-      std::mismatch(canonical_root.begin(), canonical_root.end(), candidate.begin(), candidate.end());
-  if (root_end != canonical_root.end())
+  // The message goes to clients: it does not name the server's folder.
+  if (ec)
+    return absl::NotFoundError(
+        absl::StrCat("the server's data root cannot be opened (", ec.message(), ")"));
+  // A symlink inside the root may point anywhere: the same check as for the files a dataset
+  // names (contained_path.h) compares the resolved path with the root.
+  absl::StatusOr<fs::path> candidate = io::ResolveInsideRoot(canonical_root, canonical_root, name);
+  if (candidate.status().code() == absl::StatusCode::kInvalidArgument)
     return absl::InvalidArgumentError(
-        absl::StrCat("dataset name '", name, "' resolves outside the data root"));
-  if (FormatOfPath(candidate).empty())
+        absl::StrCat("dataset name '", name, "' ", candidate.status().message()));
+  if (!candidate.ok())
+    return absl::NotFoundError(absl::StrCat("dataset '", name, "' not found under the data root"));
+  if (FormatOfPath(*candidate).empty())
     return absl::NotFoundError(absl::StrCat("dataset '", name,
                                             "' has an unsupported format (supported: .vtk, .vti, "
                                             ".pvd, .nrrd, .nhdr)"));
-  return candidate;
+  return *std::move(candidate);
 }
 
 }  // namespace clearflow::server

@@ -6,7 +6,9 @@
 #include "absl/strings/str_cat.h"
 #include "common/analytic/analytic_flow.h"
 #include "common/analytic/sampling.h"
+#include "common/io/contained_path.h"
 #include "common/io/dataset_reader.h"
+#include "common/io/file_scope.h"
 #include "common/io/pvd_reader.h"
 #include "server/dataset/dataset_name.h"
 
@@ -30,23 +32,29 @@ std::vector<DatasetEntry> DatasetRegistry::List() const {
   }
   if (options_.data_root.empty()) return out;
   std::error_code ec;
-  const fs::path root = fs::canonical(options_.data_root, ec);
-  if (ec) return out;
+  absl::StatusOr<io::FileScope> scope = io::FileScope::InsideRoot(options_.data_root);
+  if (!scope.ok()) return out;
+  const fs::path& root = scope->root();
   std::vector<fs::path> files;
-  std::set<fs::path> referenced;  // step files of collections
+  std::set<fs::path> referenced;  // step files of collections (canonical)
   for (auto it = fs::recursive_directory_iterator(
            root, fs::directory_options::skip_permission_denied, ec);
        !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
-    if (!it->is_regular_file(ec) || FormatOfPath(it->path()).empty()) continue;
+    std::error_code file_ec;  // not `ec`: an error there (a dangling symlink) ends the walk
+    if (!it->is_regular_file(file_ec) || FormatOfPath(it->path()).empty()) continue;
+    // A symlink leading out of the root is not listed (Open refuses it; its size is not ours
+    // to tell).
+    const fs::path real = fs::canonical(it->path(), file_ec);
+    if (file_ec || !io::IsInsideRoot(root, real)) continue;
     files.push_back(it->path());
     if (FormatOfPath(it->path()) == "pvd") {
-      if (auto entries = io::ReadPvd(it->path().string()); entries.ok())
-        for (const io::PvdEntry& e : *entries) referenced.insert(fs::weakly_canonical(e.path, ec));
+      if (auto entries = io::ReadPvd(it->path().string(), *scope); entries.ok())
+        for (const io::PvdEntry& e : *entries) referenced.insert(e.path);
     }
   }
   std::sort(files.begin(), files.end());
   for (const fs::path& file : files) {
-    if (referenced.count(file)) continue;
+    if (referenced.count(fs::canonical(file, ec))) continue;  // listed through its .pvd
     DatasetEntry entry;
     entry.name = fs::relative(file, root, ec).generic_string();
     entry.format = FormatOfPath(file);
@@ -98,8 +106,14 @@ absl::StatusOr<std::shared_ptr<const field::TimeSeries>> DatasetRegistry::Open(
     auto it = open_.find(name);
     if (it != open_.end() && it->second.mtime == mtime) return it->second.series;
   }
-  // Read outside the lock: a large file must not stall requests for other datasets.
-  auto series = io::OpenDataset(path->string(), options_.step_cache_bytes);
+  // Read outside the lock: a large file must not stall requests for other datasets. Every file
+  // the dataset names must resolve inside the data root, and errors name files relative to it.
+  io::OpenDatasetOptions open_options;
+  open_options.cache_budget_bytes = options_.step_cache_bytes;
+  absl::StatusOr<io::FileScope> scope = io::FileScope::InsideRoot(options_.data_root);
+  if (!scope.ok()) return scope.status();
+  open_options.scope = *std::move(scope);
+  auto series = io::OpenDataset(path->string(), open_options);
   if (!series.ok()) return series.status();
   std::lock_guard<std::mutex> lock(mutex_);
   open_[std::string(name)] = {*series, mtime};

@@ -9,3 +9,9 @@ target_include_directories(clearflow_server_tests PRIVATE ${PROJECT_SOURCE_DIR})
 clearflow_add_test(clearflow_server_core_tests
                    SOURCES worker_pool_test.cc operation_registry_test.cc derived_cache_test.cc
                    LIBS clearflow::server_core LABEL unit)
+
+# Dataset names and the registry over a hostile data root: confinement to the root, messages
+# without the server's paths, NaN points (label unit).
+clearflow_add_test(clearflow_data_root_tests
+                   SOURCES dataset_name_test.cc data_root_registry_test.cc
+                   LIBS clearflow::server_core LABEL unit)
