@@ -313,7 +313,6 @@ absl::StatusOr<field::Snapshot> ReadNrrd(const std::string& path, const FileScop
   else
     a.name = components == 1 ? "scalars" : components == 3 ? "velocity" : "tensors";
   a.values = std::move(values);
-  if (absl::Status s = CheckFinite(a, name); !s.ok()) return s;
   snap.arrays.push_back(std::move(a));
   if (absl::Status s = FinishSnapshot(snap, name); !s.ok()) return s;
   return snap;

@@ -18,7 +18,7 @@ namespace clearflow::io {
 // "tensors". A detached header's "data file:" is resolved through `scope` (relative to the
 // header's folder; confined, it must lead inside the data root, else InvalidArgument naming
 // the field). Errors name the file (header or data file, by scope.Name), the byte offset and
-// line.
+// line. NaN/Inf values make their points invalid (FinishSnapshot).
 absl::StatusOr<field::Snapshot> ReadNrrd(const std::string& path,
                                          const FileScope& scope = FileScope());
 

@@ -202,15 +202,4 @@ int64_t FirstNonFinite(std::span<const float> values) {
   return -1;
 }
 
-absl::Status CheckFinite(const field::PointArray& array, absl::string_view path) {
-  const int64_t bad = FirstNonFinite(array.values);
-  if (bad < 0) return absl::OkStatus();
-  const int nc = array.components();
-  const float v = array.values[size_t(bad)];
-  return absl::InvalidArgumentError(absl::StrCat(
-      path, ": array '", array.name, "' has ", std::isnan(v) ? "NaN" : "Inf", " at point ",
-      bad / nc, nc > 1 ? absl::StrCat(" (component ", bad % nc, ")") : std::string(),
-      "; fields must be finite"));
-}
-
 }  // namespace clearflow::io

@@ -1,5 +1,5 @@
 // The numeric element types of the file formats we read, their names in each format, and the
-// conversion of stored bytes (either byte order) to float32 or int64, plus the NaN/Inf check.
+// conversion of stored bytes (either byte order) to float32 or int64, plus finding NaN/Inf.
 #pragma once
 
 #include <bit>
@@ -41,15 +41,12 @@ std::optional<ScalarType> ParseNrrdType(absl::string_view name);
 constexpr bool kHostLittleEndian = std::endian::native == std::endian::little;
 
 // Converts `count` values of `type`, stored with the given byte order at `src`, to float32
-// (doubles out of float range become +-Inf and are caught by FirstNonFinite).
+// (doubles out of float range become +-Inf; FinishSnapshot makes such points invalid).
 void ConvertToFloat(const char* src, size_t count, ScalarType type, bool little_endian, float* out);
 void ConvertToInt64(const char* src, size_t count, ScalarType type, bool little_endian,
                     int64_t* out);
 
 // Index of the first NaN or Inf value, or -1.
 int64_t FirstNonFinite(std::span<const float> values);
-// InvalidArgument "<path>: array '<name>' has NaN at point i (component c)" when any value of
-// `array` is not finite.
-absl::Status CheckFinite(const field::PointArray& array, absl::string_view path);
 
 }  // namespace clearflow::io

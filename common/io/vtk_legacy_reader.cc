@@ -183,7 +183,6 @@ absl::Status LegacyParser::KeepArray(std::string name, int components, std::vect
   a.name = std::move(name);
   a.kind = field::ArrayKind(components);
   a.values = std::move(values);
-  if (absl::Status s = CheckFinite(a, path_); !s.ok()) return s;
   snap_.arrays.push_back(std::move(a));
   return absl::OkStatus();
 }

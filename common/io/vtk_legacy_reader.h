@@ -14,7 +14,7 @@ namespace clearflow::io {
 // TENSORS and the arrays of FIELD blocks, of any numeric type, converted to float32. Arrays
 // whose component count is not 1, 3 or 9 (SCALARS with 2 or 4 components, FIELD arrays of
 // other widths, TENSORS6, TEXTURE_COORDINATES, COLOR_SCALARS) and all CELL_DATA are skipped.
-// A "valid" scalar becomes the mask. The time comes from a dataset FIELD array TIME, else from
+// A "valid" scalar becomes the mask; points with NaN/Inf values are invalid too. The time comes from a dataset FIELD array TIME, else from
 // a "t=<number>" word in the title line (as in ../shared/data), else 0.
 // Errors name the file, the byte offset and line, and what was expected.
 absl::StatusOr<field::Snapshot> ReadVtkLegacy(const std::string& path);

@@ -358,7 +358,6 @@ absl::StatusOr<field::PointArray> ToPointArray(const RawArray& raw, absl::string
   a.name = raw.name;
   a.kind = *kind;
   a.values = ToFloats(raw);
-  if (absl::Status s = CheckFinite(a, path); !s.ok()) return s;
   return a;
 }
 

@@ -57,7 +57,8 @@ inline constexpr int kMaxComponents = 1024;
 absl::StatusOr<RawArray> DecodeDataArray(const VtkXmlFile& file, const XmlElement& element,
                                          int64_t tuples);
 
-// Converts to a float32 point array (1, 3 or 9 components) and checks every value is finite.
+// Converts to a float32 point array (1, 3 or 9 components). NaN/Inf values are kept: the
+// reader's FinishSnapshot makes their points invalid.
 absl::StatusOr<field::PointArray> ToPointArray(const RawArray& raw, absl::string_view path);
 std::vector<float> ToFloats(const RawArray& raw);
 std::vector<int64_t> ToInt64s(const RawArray& raw);

@@ -117,6 +117,7 @@ absl::Status ClearFlowServiceImpl::HandleGetDataset(const v1::GetDatasetRequest&
   int64_t valid = grid.NumPoints();
   if (first->HasMask()) valid = std::count(first->valid.begin(), first->valid.end(), uint8_t{1});
   response.set_valid_points(valid);
+  response.set_nonfinite_points(first->nonfinite_points);
   for (int a = 0; a < derived::kNumAttributes; ++a) {
     const auto attribute = static_cast<derived::Attribute>(a);
     if (derived::AttributeKind(attribute) == field::ArrayKind::kScalar)

@@ -46,3 +46,12 @@ if(CLEARFLOW_NODE)
                    ${PROJECT_SOURCE_DIR}/client/cpp/live_view.cc)
   set_tests_properties(live_view_page PROPERTIES LABELS e2e TIMEOUT 60)
 endif()
+
+# A hostile data root: files naming paths outside it, messages without the server's paths,
+# NaN velocities (issue 12, section 5; a server of its own with --data-root).
+clearflow_add_test(clearflow_data_root_e2e_tests
+  SOURCES server_process.cc data_root_e2e_test.cc
+  LIBS gRPC::grpc++ nlohmann_json::nlohmann_json clearflow::io
+  LABEL e2e)
+target_include_directories(clearflow_data_root_e2e_tests PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(clearflow_data_root_e2e_tests clearflow-server clearflow)

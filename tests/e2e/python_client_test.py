@@ -100,6 +100,7 @@ class DatasetCallsTest(ClientTestBase):
         self.assertEqual(d.num_points, d.dims[0] * d.dims[1] * d.dims[2])
         self.assertIn("velocity", [f.name for f in d.fields])
         self.assertIn("lambda2", d.attributes)
+        self.assertEqual((d.valid_points, d.nonfinite_points), (d.num_points, 0))  # no NaN
         for axis in range(3):  # bounds span (dims - 1) cells of the spacing
             self.assertAlmostEqual(d.bounds_max[axis] - d.bounds_min[axis],
                                    (d.dims[axis] - 1) * d.spacing[axis], places=6)

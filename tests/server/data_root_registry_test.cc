@@ -1,6 +1,6 @@
 // DatasetRegistry over a hostile data root: datasets whose files name paths outside the root
 // are refused by Open (InvalidArgument), the listing leaves out symlinks leading out, errors
-// name files relative to the root.
+// name files relative to the root, and NaN velocities load as invalid points.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -86,6 +86,14 @@ TEST_F(DataRootRegistryTest, ParseErrorsNameTheDatasetNotTheServersPath) {
   const absl::string_view msg = series.status().message();
   EXPECT_EQ(msg.rfind("bad/huge_dims.vtk: byte ", 0), 0u) << msg;
   EXPECT_EQ(msg.find(scratch_.scratch().string()), absl::string_view::npos) << msg;
+}
+
+TEST_F(DataRootRegistryTest, NaNVelocityLoadsAsInvalidPoints) {
+  auto fields = registry_->Derived("nan/flow.vtk", 0);
+  ASSERT_TRUE(fields.ok()) << fields.status();
+  const field::Snapshot& s = *(*fields)->snapshot();
+  EXPECT_EQ(s.nonfinite_points, 1);
+  for (int64_t p = 0; p < 8; ++p) EXPECT_EQ(s.IsValid(p), p != 5) << p;
 }
 
 }  // namespace

@@ -64,6 +64,7 @@ int RunDescribe(CliContext& c, const std::string& name) {
                       {"ghost_layers", d->ghost_layers()},
                       {"num_points", d->num_points()},
                       {"valid_points", d->valid_points()},
+                      {"nonfinite_points", d->nonfinite_points()},
                       {"fields", fields},
                       {"times", Array(d->times())},
                       {"attributes", json(std::vector<std::string>(d->attributes().begin(),
@@ -75,6 +76,9 @@ int RunDescribe(CliContext& c, const std::string& name) {
               d->name().c_str(), d->format().c_str(), (long long)d->dims(0),
               (long long)d->dims(1), (long long)d->dims(2), (long long)d->num_points(),
               (long long)d->valid_points());
+  if (d->nonfinite_points() > 0)
+    std::printf("  nan     %lld points hold NaN/Inf values (invalid, like valid = 0)\n",
+                (long long)d->nonfinite_points());
   std::printf("  bounds  [%g, %g] x [%g, %g] x [%g, %g], spacing %g %g %g\n", d->bounds_min(0),
               d->bounds_max(0), d->bounds_min(1), d->bounds_max(1), d->bounds_min(2),
               d->bounds_max(2), d->spacing(0), d->spacing(1), d->spacing(2));

@@ -52,6 +52,7 @@ class Dataset:
     attributes: List[str] = field(default_factory=list)  # names stats() accepts
     bounds_min: List[float] = field(default_factory=list)  # world units
     bounds_max: List[float] = field(default_factory=list)
+    nonfinite_points: int = 0  # points with NaN/Inf values: invalid, not among valid_points
 
 
 @dataclass
@@ -186,7 +187,8 @@ class Client(FamilyCalls):
             fields=[ArrayInfo(a.name, _KINDS.get(a.kind, "unknown"), a.components, a.min, a.max)
                     for a in d.arrays],
             attributes=list(d.attributes),
-            bounds_min=list(d.bounds_min), bounds_max=list(d.bounds_max))
+            bounds_min=list(d.bounds_min), bounds_max=list(d.bounds_max),
+            nonfinite_points=d.nonfinite_points)
 
     def stats(self, dataset: str, attribute: str, step: int = 0) -> Stats:
         """ComputeAttributeStats: statistics over valid points of a derived attribute

@@ -1,6 +1,7 @@
-// Bad input for every reader: truncated files, lying sizes, bad base64 and zlib data, NaN
-// values, missing arrays and garbage. Each must give a non-OK status naming the file, never a
-// crash or a huge allocation (the lying sizes would need terabytes if believed).
+// Bad input for every reader: truncated files, lying sizes, bad base64 and zlib data, missing
+// arrays and garbage. Each must give a non-OK status naming the file, never a crash or a huge
+// allocation (the lying sizes would need terabytes if believed). NaN values are no error
+// (nonfinite_test.cc).
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -200,30 +201,6 @@ TEST(BadEncoding, Zlib) {
   const size_t body = g.find("\n\n") + 2;
   for (size_t i = 12; i < 30; ++i) g[body + i] ^= char(0x33);
   ExpectRejected(dir, "bad.nrrd", g, "gzip");
-}
-
-TEST(NonFinite, EveryReaderNamesArrayAndPoint) {
-  ScratchDir dir("nan");
-  ExpectRejected(dir, "nan.vtk",
-                 "# vtk DataFile Version 2.0\nx\nASCII\nDATASET STRUCTURED_POINTS\n"
-                 "DIMENSIONS 2 2 1\nPOINT_DATA 4\nSCALARS p float\nLOOKUP_TABLE default\n"
-                 "1 2 nan 4\n",
-                 "array 'p' has NaN at point 2");
-  ExpectRejected(dir, "inf.vtk",
-                 "# vtk DataFile Version 2.0\nx\nASCII\nDATASET STRUCTURED_POINTS\n"
-                 "DIMENSIONS 2 1 1\nPOINT_DATA 2\nVECTORS velocity double\n0 0 0 1 1e300 1\n",
-                 "array 'velocity' has Inf at point 1 (component 1)");
-  field::Snapshot s;
-  s.grid = field::UniformGrid::Make(math::Index3(5, 5, 1), math::Vec3::Zero(), math::Vec3::Ones());
-  s.arrays.push_back({"p", field::ArrayKind::kScalar, std::vector<float>(25, 1.0f)});
-  s.arrays[0].values[17] = std::nanf("");
-  ExpectRejected(dir, "nan.vti", VtiBytes(s), "array 'p' has NaN at point 17");
-  std::string nrrd =
-      "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 1 1\nendian: little\n"
-      "encoding: raw\ncontent: temperature\n\n";
-  const float v[2] = {0.f, INFINITY};
-  nrrd.append(reinterpret_cast<const char*>(v), 8);
-  ExpectRejected(dir, "inf.nrrd", nrrd, "array 'temperature' has Inf at point 1");
 }
 
 TEST(MissingArrays, EveryReader) {
