@@ -45,6 +45,8 @@ class DatasetRegistry {
   std::vector<DatasetEntry> List() const;
 
   // The dataset called `name`, opened once and cached (re-opened when the file changed).
+  // Every file it names (pvd steps, detached NRRD data) must resolve inside the data root,
+  // else InvalidArgument; messages name files relative to the root (io::FileScope).
   absl::StatusOr<std::shared_ptr<const field::TimeSeries>> Open(absl::string_view name);
   // Format string of a dataset name ("builtin", "vti", ...); errors as Open.
   absl::StatusOr<std::string> Format(absl::string_view name) const;
