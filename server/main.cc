@@ -179,6 +179,8 @@ int main(int argc, char** argv) {
                            {"drain_seconds", drain_s}});
     expiry.cancel();
     server->GetHealthCheckService()->Shutdown();
+    // Interact streams are open-ended: each answers the request in hand, then ends.
+    service.DrainStreams();
     // New calls are refused at once; in-flight ones (and the pool jobs they wait for) may
     // finish until the deadline, after which gRPC cancels them, which their OperationControl
     // sees at the next cancellation point.
@@ -187,6 +189,7 @@ int main(int argc, char** argv) {
   std::thread waiter([&] { server->Wait(); });
   control.run();
   waiter.join();
+  service.WaitForStreams();  // their threads use the pool, the sessions and the renderer
   pool.Shutdown();
   log::Info("stopped");
   return 0;

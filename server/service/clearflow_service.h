@@ -2,10 +2,9 @@
 // and results back into messages. No algorithm lives here.
 #pragma once
 
-#include <atomic>
-#include <memory>
-
+#include <chrono>
 #include <functional>
+#include <memory>
 
 #include "clearflow/v1/clearflow_service.grpc.pb.h"
 #include "common/status/operation_control.h"
@@ -13,6 +12,7 @@
 #include "server/render/render_thread.h"
 #include "server/service/call.h"
 #include "server/service/operation_registry.h"
+#include "server/service/stream_owner.h"
 #include "server/service/worker_pool.h"
 #include "server/session/session_store.h"
 
@@ -101,6 +101,12 @@ class ClearFlowServiceImpl final
   // Interact streams open at once; one more is refused with RESOURCE_EXHAUSTED naming
   // --max-streams (each stream holds a thread and an uploaded scene).
   void set_max_streams(size_t n) { max_streams_ = n; }
+  // Shutdown, in this order: DrainStreams when the drain begins (each Interact stream answers
+  // the request in hand, then ends with UNAVAILABLE), WaitForStreams once gRPC's Shutdown
+  // returned (joins the streams' threads; before the pool, the sessions and the renderer they
+  // use go). The destructor waits too.
+  void DrainStreams() { streams_.DrainAll(); }
+  void WaitForStreams() { streams_.WaitAll(); }
 
  private:
   // Runs one request (serve.cc): takes or makes its x-request-id, registers it for
@@ -114,6 +120,13 @@ class ClearFlowServiceImpl final
   grpc::Status Serve(grpc::ServerContext* context, const CallLabels& labels,
                      const google::protobuf::Message* response,
                      const std::function<absl::Status(Call&)>& handler);
+  // Serve past the request id (serve.cc): request `id` of the call `context`, cancelled when
+  // `cancelled` says so; also the path of an Interact stream's live objects.
+  absl::Status RunRequest(const grpc::ServerContextBase& context, const CallLabels& labels,
+                          const std::string& id, OperationControl::CancelCheck cancelled,
+                          const google::protobuf::Message* response,
+                          const std::function<absl::Status(Call&)>& handler,
+                          std::chrono::steady_clock::time_point start);
   // The whole body of an RPC whose handler takes (request, response, control): Serve, labelled
   // with the request's session and dataset.
   template <typename Request, typename Response>
@@ -170,7 +183,8 @@ class ClearFlowServiceImpl final
   render::RenderThread* renderer_;
   std::string renderer_error_;
   size_t max_streams_ = 64;
-  std::shared_ptr<std::atomic<size_t>> open_streams_ = std::make_shared<std::atomic<size_t>>(0);
+  // Last, so that it goes first: the streams use everything above (interact_handler.cc).
+  StreamOwner streams_;
 };
 
 }  // namespace clearflow::server

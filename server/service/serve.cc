@@ -1,5 +1,6 @@
 // ClearFlowServiceImpl::Serve: the one path every pooled request takes — request id, operation
-// record, worker pool, cancellation mapping and the request's log line.
+// record, worker pool, cancellation mapping and the request's log line. RunRequest is that path
+// past the request id, which the live objects of an Interact stream take too.
 #include <chrono>
 #include <cmath>
 
@@ -9,12 +10,12 @@
 #include "server/log/log.h"
 #include "server/service/clearflow_service.h"
 #include "server/service/guarded.h"
+#include "server/service/request_log.h"
 
 namespace clearflow::server {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr char kRequestIdKey[] = "x-request-id";
 
 double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
 
@@ -31,8 +32,9 @@ log::Level LevelOf(absl::StatusCode code) {
   }
 }
 
-// The client's x-request-id, validated, or a fresh one.
-absl::StatusOr<std::string> RequestId(const grpc::ServerContext& context) {
+}  // namespace
+
+absl::StatusOr<std::string> RequestIdOf(const grpc::ServerContextBase& context) {
   const auto& metadata = context.client_metadata();
   auto it = metadata.find(kRequestIdKey);
   if (it == metadata.end()) return OperationRegistry::NewId();
@@ -41,7 +43,7 @@ absl::StatusOr<std::string> RequestId(const grpc::ServerContext& context) {
   return id;
 }
 
-void LogRequest(const grpc::ServerContext& context, const CallLabels& labels,
+void LogRequest(const grpc::ServerContextBase& context, const CallLabels& labels,
                 const std::string& request_id, const absl::Status& status, Clock::duration queued,
                 Clock::duration run, Clock::duration total, size_t bytes_out) {
   const log::Level level = LevelOf(status.code());
@@ -61,24 +63,31 @@ void LogRequest(const grpc::ServerContext& context, const CallLabels& labels,
   log::Write(level, "request", std::move(f));
 }
 
-}  // namespace
-
 grpc::Status ClearFlowServiceImpl::Serve(grpc::ServerContext* context, const CallLabels& labels,
                                          const google::protobuf::Message* response,
                                          const std::function<absl::Status(Call&)>& handler) {
   const auto start = Clock::now();
-  absl::StatusOr<std::string> id = RequestId(*context);
+  absl::StatusOr<std::string> id = RequestIdOf(*context);
   if (!id.ok()) {
     LogRequest(*context, labels, "", id.status(), {}, {}, Clock::now() - start, 0);
     return ToGrpcStatus(id.status());
   }
   context->AddInitialMetadata(kRequestIdKey, *id);
-  auto operation = operations_.Start(*id, labels.method, [context] {
-    return context->IsCancelled();
-  });
+  return ToGrpcStatus(RunRequest(
+      *context, labels, *id, [context] { return context->IsCancelled(); }, response, handler,
+      start));
+}
+
+absl::Status ClearFlowServiceImpl::RunRequest(const grpc::ServerContextBase& context,
+                                              const CallLabels& labels, const std::string& id,
+                                              OperationControl::CancelCheck cancelled,
+                                              const google::protobuf::Message* response,
+                                              const std::function<absl::Status(Call&)>& handler,
+                                              Clock::time_point start) {
+  auto operation = operations_.Start(id, labels.method, std::move(cancelled));
   if (!operation.ok()) {
-    LogRequest(*context, labels, *id, operation.status(), {}, {}, Clock::now() - start, 0);
-    return ToGrpcStatus(operation.status());
+    LogRequest(context, labels, id, operation.status(), {}, {}, Clock::now() - start, 0);
+    return operation.status();
   }
   (*operation)->BeginStage("queued", 0, 0);
   Call call(**operation);
@@ -104,14 +113,14 @@ grpc::Status ClearFlowServiceImpl::Serve(grpc::ServerContext* context, const Cal
   // the deadline too (seen in CI: cancelled ~ms before the server-side deadline).
   constexpr auto kDeadlineSlack = std::chrono::milliseconds(250);
   if (status.code() == absl::StatusCode::kCancelled &&
-      context->deadline() <= std::chrono::system_clock::now() + kDeadlineSlack)
+      context.deadline() <= std::chrono::system_clock::now() + kDeadlineSlack)
     status = absl::DeadlineExceededError(
         absl::StrCat("deadline exceeded (", status.message(), ")"));
   size_t bytes_out = call.bytes_out();
   if (status.ok() && response) bytes_out += response->ByteSizeLong();
   operations_.Finish(*operation, status);
-  LogRequest(*context, labels, *id, status, queued, run, Clock::now() - start, bytes_out);
-  return ToGrpcStatus(status);
+  LogRequest(context, labels, id, status, queued, run, Clock::now() - start, bytes_out);
+  return status;
 }
 
 }  // namespace clearflow::server
