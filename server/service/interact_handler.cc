@@ -45,6 +45,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <system_error>
 #include <thread>
 
 #include "absl/strings/str_cat.h"
@@ -216,7 +217,12 @@ class InteractStream final : public grpc::ServerBidiReactor<v1::InteractRequest,
     }
     std::lock_guard<std::recursive_mutex> lock(mu_);
     StartRead(&incoming_);
-    worker_ = std::thread([this] { Work(); });
+    try {
+      worker_ = std::thread([this] { Work(); });
+    } catch (const std::system_error& e) {  // out of threads: refuse this stream, keep serving
+      End(absl::ResourceExhaustedError(
+          absl::StrCat("Interact: cannot start the stream's thread: ", e.what())));
+    }
   }
 
   void Drain() override {
