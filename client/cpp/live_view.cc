@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <cmath>
 #include <boost/asio.hpp>
 
@@ -123,10 +124,17 @@ struct LiveView::Impl {
     }
   }
 
-  bool Write(tcp::socket& socket, absl::string_view bytes) {
-    boost::system::error_code ec;
-    asio::write(socket, asio::buffer(bytes.data(), bytes.size()), ec);
-    return !ec;
+  // Every byte, in order, or false. send(2) itself, not asio::write: asio's blocking write waits
+  // for a full send buffer in poll() without a limit, so the socket's SO_SNDTIMEO would never end a
+  // write to a viewer that stopped reading (and the destructor would wait for it for ever).
+  static bool Write(tcp::socket& socket, absl::string_view bytes) {
+    while (!bytes.empty()) {
+      const ssize_t n = ::send(socket.native_handle(), bytes.data(), bytes.size(), MSG_NOSIGNAL);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) return false;  // the viewer left, or read nothing for the send timeout
+      bytes.remove_prefix(static_cast<size_t>(n));
+    }
+    return true;
   }
 
   // GET /camera?azimuth=..&elevation=..&zoom=..: each given parameter must be a finite number.
@@ -181,8 +189,17 @@ struct LiveView::Impl {
     }
     if (path == "/camera" || path.rfind("/camera?", 0) == 0) return Camera(path, respond);
     if (path != "/stream") return respond("404 Not Found", "text/plain", "try / , /stream or /frame.png\n");
+    // A browser shows a part only once it has parsed the headers of the part after it (Chromium's
+    // multipart image parser: the part ends at the next delimiter's header block, not at its bytes
+    // or its Content-Length), so each frame goes out followed at once by the delimiter and the
+    // headers of the next part, whose PNG comes with the next frame: a still camera still shows its
+    // frame. Parts carry no Content-Length, since their headers leave before their frame exists.
+    const std::string next_part = absl::StrCat("\r\n--", kBoundary, "\r\nContent-Type: image/png\r\n\r\n");
+    boost::system::error_code ignored;
+    socket.set_option(tcp::no_delay(true), ignored);  // the short trailer must not wait for an ACK
     if (!Write(socket, absl::StrCat("HTTP/1.1 200 OK\r\nContent-Type: multipart/x-mixed-replace; boundary=", kBoundary,
-                                    "\r\nCache-Control: no-store\r\nConnection: close\r\n\r\n")))
+                                    "\r\nCache-Control: no-store\r\nConnection: close\r\n\r\n--", kBoundary,
+                                    "\r\nContent-Type: image/png\r\n\r\n")))
       return;
     uint64_t sent = 0;
     for (;;) {
@@ -194,12 +211,11 @@ struct LiveView::Impl {
         png = frame;  // the newest: frames published meanwhile are skipped
         sent = sequence;
       }
-      if (!Write(socket, absl::StrCat("--", kBoundary, "\r\nContent-Type: image/png\r\nContent-Length: ", png.size(),
-                                      "\r\n\r\n")) ||
-          !Write(socket, png) || !Write(socket, "\r\n"))
-        return;
+      // The whole PNG, then at once the next part's headers (TCP_NODELAY: nothing is held back).
+      if (!Write(socket, png) || !Write(socket, next_part)) return;
     }
-    Write(socket, absl::StrCat("--", kBoundary, "--\r\n"));
+    // The part opened after the last frame stays empty; a browser keeps showing the last frame.
+    Write(socket, absl::StrCat("\r\n--", kBoundary, "--\r\n"));
   }
 };
 

@@ -3,12 +3,14 @@
 // port over ssh). No GUI toolkit and no display are needed on either side.
 //   GET /           a page showing /stream
 //   GET /stream     multipart/x-mixed-replace: one image/png part per new frame (latest wins: a
-//                   browser that reads slower than frames arrive skips to the newest)
+//                   browser that reads slower than frames arrive skips to the newest); each frame
+//                   is followed at once by the next part's headers, so a still camera's frame shows
 //   GET /frame.png  the newest frame (404 before the first)
 //   GET /camera[?azimuth=DEG&elevation=DEG&zoom=F]  with a camera handler (SetCameraHandler):
 //                   the page's drag / wheel moves, answered with the camera as JSON; the page
 //                   sends the next move only when the last one was answered (latest wins)
-// Blocking sockets (Boost.Asio), one thread per connection: a handful of viewers at most.
+// Blocking sockets (Boost.Asio), one thread per connection: a handful of viewers at most; a viewer
+// that reads nothing for 5 s is dropped.
 #pragma once
 
 #include <condition_variable>

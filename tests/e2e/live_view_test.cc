@@ -1,10 +1,16 @@
 // The CLI's browser live view (client/cpp/live_view.h) over loopback: the page, the newest frame,
-// the multipart stream of new frames (ending with the closing boundary when the view closes),
-// errors for unknown paths and methods, and a clear error for a bad address.
+// the multipart stream of new frames (each whole at once, with the next part's headers; ending with
+// the closing boundary when the view closes), a viewer that stops reading, errors for unknown paths
+// and methods, and a clear error for a bad address.
 #include "client/cpp/live_view.h"
 
 #include <gtest/gtest.h>
+#include <sys/socket.h>
+#include <sys/time.h>
 
+#include <algorithm>
+#include <atomic>
+#include <boost/asio.hpp>
 #include <chrono>
 #include <fstream>
 #include <optional>
@@ -53,15 +59,92 @@ TEST(LiveView, StreamsEveryNewFrameUntilItCloses) {
   EXPECT_EQ(stream.rfind("HTTP/1.1 200 OK", 0), 0u) << stream;
   EXPECT_NE(stream.find("multipart/x-mixed-replace; boundary=clearflowframe"), std::string::npos);
   size_t parts = 0;
-  for (size_t at = stream.find("Content-Type: image/png"); at != std::string::npos;
-       at = stream.find("Content-Type: image/png", at + 1))
-    ++parts;
+  for (size_t at = stream.find("frame "); at != std::string::npos; at = stream.find("frame ", at + 1)) ++parts;
   // 100 ms apart, normally none is skipped; on a loaded machine the viewer may connect late or read
   // slowly and skip to the newest, but the newest is always sent before the stream ends.
   EXPECT_GE(parts, 2u) << stream;
   EXPECT_LE(parts, 4u) << stream;
   EXPECT_NE(stream.find("frame 4"), std::string::npos) << stream;
   EXPECT_EQ(stream.substr(stream.size() - 20), "--clearflowframe--\r\n");
+}
+
+// What arrives on a /stream connection until `want` bytes came or nothing more came for 5 s. recv(2)
+// honours SO_RCVTIMEO (asio's blocking read would wait in poll() without a limit).
+std::string ReadStream(boost::asio::ip::tcp::socket& socket, size_t want) {
+  std::string got;
+  char buf[16384];
+  while (got.size() < want) {
+    const ssize_t n = ::recv(socket.native_handle(), buf, sizeof buf, 0);
+    if (n <= 0) break;
+    got.append(buf, static_cast<size_t>(n));
+  }
+  return got;
+}
+
+// A still camera: one frame and nothing after it. A browser completes a part when it has parsed the
+// next part's headers, so the whole PNG and, right after it, the delimiter and the headers of the
+// next part must arrive without a further frame (they used to wait for the next frame, and the
+// page showed a broken image until the camera moved).
+TEST(LiveView, EachFrameArrivesWholeWithTheNextPartsHeaders) {
+  namespace asio = boost::asio;
+  auto view = client::LiveView::Start("127.0.0.1:0");
+  ASSERT_TRUE(view.ok()) << view.status();
+  std::string png(154203, '\0');  // the size of the frame of the report; bytes that vary
+  for (size_t i = 0; i < png.size(); ++i) png[i] = static_cast<char>((i * 2654435761u) >> 13);
+  (*view)->Publish(png);
+  asio::io_context io;
+  asio::ip::tcp::socket socket(io);
+  socket.connect(asio::ip::tcp::endpoint(asio::ip::make_address("127.0.0.1"), static_cast<unsigned short>((*view)->port())));
+  timeval five_seconds{5, 0};  // a read that waits longer ends the test instead of hanging it
+  setsockopt(socket.native_handle(), SOL_SOCKET, SO_RCVTIMEO, &five_seconds, sizeof five_seconds);
+  asio::write(socket, asio::buffer(std::string("GET /stream HTTP/1.1\r\nHost: x\r\n\r\n")));
+  const std::string part_headers = "--clearflowframe\r\nContent-Type: image/png\r\n\r\n";
+  std::string head;
+  while (head.find("\r\n\r\n") == std::string::npos) {
+    const std::string got = ReadStream(socket, 1);
+    if (got.empty()) break;
+    head += got;
+  }
+  const size_t body_at = head.find("\r\n\r\n");
+  ASSERT_NE(body_at, std::string::npos) << head;
+  EXPECT_NE(head.find("multipart/x-mixed-replace; boundary=clearflowframe"), std::string::npos) << head;
+  std::string body = head.substr(body_at + 4);
+  const std::string first = part_headers + png + "\r\n" + part_headers;
+  body += ReadStream(socket, first.size() - std::min(first.size(), body.size()));
+  ASSERT_EQ(body.size(), first.size()) << "the frame or the next part's headers were held back";
+  EXPECT_TRUE(body == first) << "not the frame as published, then the next part's headers";
+  // The next frame: its PNG alone completes the part opened after the first.
+  png[100] ^= 1;
+  (*view)->Publish(png);
+  const std::string second = png + "\r\n" + part_headers;
+  const std::string more = ReadStream(socket, second.size());
+  ASSERT_EQ(more.size(), second.size());
+  EXPECT_TRUE(more == second);
+  view->reset();
+  EXPECT_EQ(ReadStream(socket, 1 << 20), "\r\n--clearflowframe--\r\n") << "the open part is closed";
+}
+
+// A viewer that connects and stops reading (a frozen tab, a stalled tunnel): once the socket's
+// buffers are full, the stream gives up after its 5 s send timeout, and closing the view does not
+// wait for that viewer (it used to wait for ever: asio's blocking write ignores SO_SNDTIMEO).
+TEST(LiveView, AViewerThatStopsReadingDoesNotHoldTheViewOpen) {
+  namespace asio = boost::asio;
+  auto view = client::LiveView::Start("127.0.0.1:0");
+  ASSERT_TRUE(view.ok()) << view.status();
+  asio::io_context io;
+  asio::ip::tcp::socket socket(io);
+  socket.connect(asio::ip::tcp::endpoint(asio::ip::make_address("127.0.0.1"), static_cast<unsigned short>((*view)->port())));
+  asio::write(socket, asio::buffer(std::string("GET /stream HTTP/1.1\r\nHost: x\r\n\r\n")));
+  (*view)->Publish(std::string(64 << 20, 'x'));  // far more than loopback's socket buffers hold
+  std::atomic<bool> closed{false};
+  std::thread closer([&] {
+    view->reset();
+    closed = true;
+  });
+  for (int i = 0; i < 600 && !closed; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_TRUE(closed) << "closing the view waited for a viewer that reads nothing";
+  socket.close();  // lets the old code's write fail, so that the test ends either way
+  closer.join();
 }
 
 TEST(LiveView, CameraMovesReachTheHandler) {
@@ -105,7 +188,10 @@ TEST(LiveView, ManyCameraMovesLeaveNoThreadsBehind) {
   (*view)->SetCameraHandler([](auto, auto, auto) { return std::string("{}"); });
   const double before = VirtualMib();
   for (int i = 0; i < 300; ++i) ASSERT_EQ(HttpGet((*view)->port(), "/camera?azimuth=" + std::to_string(i)).rfind("HTTP/1.1 200", 0), 0u);
-  EXPECT_LT(VirtualMib(), before + 200) << "finished connections are joined (300 unjoined: ~2.4 GiB of stacks)";
+  // The margin is for malloc: each connection thread that runs while others still do gets an arena
+  // of its own (64 MiB reserved), so a loaded machine adds a few hundred MiB (seen: 208) that are
+  // no leak; 300 unjoined threads would add their 8 MiB stacks, ~2.4 GiB.
+  EXPECT_LT(VirtualMib(), before + 1024) << "finished connections are joined (300 unjoined: ~2.4 GiB of stacks)";
 }
 
 TEST(LiveView, BadAddressesNameTheFlag) {
