@@ -1,10 +1,20 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package ClearFlow needs (idempotent: a no-op when all are present)
 # and builds the project into build/ (binaries in build/bin/).
-#   deploy/setup.sh            install + configure + build (Release)
-#   deploy/setup.sh --no-build install only
+#   deploy/setup.sh                  install + configure + build (Release)
+#   deploy/setup.sh --no-build       install only
+#   deploy/setup.sh --test-packages  also what only the tests need (deploy/test.sh passes it)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build=1
+test_packages=0
+for arg in "$@"; do
+  case "$arg" in
+    --no-build) build=0 ;;
+    --test-packages) test_packages=1 ;;
+    *) echo "setup: unknown option '$arg' (--no-build, --test-packages)" >&2; exit 2 ;;
+  esac
+done
 
 packages=(
   build-essential cmake ninja-build pkg-config
@@ -14,7 +24,10 @@ packages=(
   libegl-dev libgl-dev libgles-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri libgbm1
   libcli11-dev nlohmann-json3-dev
   python3 python3-grpcio python3-protobuf
+  nodejs
 )
+# Only for the tests: the live view page in a real browser (tests/e2e/live_view_browser_test.py).
+if [ "$test_packages" -eq 1 ]; then packages+=(chromium); fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -29,7 +42,7 @@ if [ ${#missing[@]} -gt 0 ]; then
   $sudo_cmd apt-get install -y -qq -o DPkg::Lock::Timeout=600 --no-install-recommends "${missing[@]}"
 fi
 
-[ "${1:-}" = "--no-build" ] && exit 0
+[ "$build" -eq 1 ] || exit 0
 
 build_type="${CLEARFLOW_BUILD_TYPE:-Release}"
 werror="OFF"

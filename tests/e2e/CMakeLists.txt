@@ -38,11 +38,21 @@ add_test(NAME python_family_e2e
                  ${PROJECT_BINARY_DIR})
 set_tests_properties(python_family_e2e PROPERTIES LABELS e2e TIMEOUT 300)
 
-# The live view page's script under Node with a fake DOM and fetch, where Node is installed.
-find_program(CLEARFLOW_NODE node)
-if(CLEARFLOW_NODE)
-  add_test(NAME live_view_page
-           COMMAND ${CLEARFLOW_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/live_view_page_test.js
-                   ${PROJECT_SOURCE_DIR}/client/cpp/live_view.cc)
-  set_tests_properties(live_view_page PROPERTIES LABELS e2e TIMEOUT 60)
+# The live view page's script under Node with a fake DOM and fetch. Always registered: without
+# node (Debian's nodejs, installed by deploy/setup.sh) it fails rather than vanishing from the run.
+find_program(CLEARFLOW_NODE NAMES node nodejs)
+if(NOT CLEARFLOW_NODE)
+  message(WARNING "node not found: the live_view_page test will fail (apt-get install nodejs)")
+  set(CLEARFLOW_NODE /usr/bin/node)
 endif()
+add_test(NAME live_view_page
+         COMMAND ${CLEARFLOW_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/live_view_page_test.js
+                 ${PROJECT_SOURCE_DIR}/client/cpp/live_view.cc)
+set_tests_properties(live_view_page PROPERTIES LABELS e2e TIMEOUT 60)
+
+# The live view page in a real headless Chromium (DevTools protocol on a pipe): the first frame
+# shows at once with a still camera, a drag turns the view. Fails where /usr/bin/chromium is
+# missing (deploy/setup.sh --test-packages installs it; deploy/test.sh does that).
+add_test(NAME live_view_browser_e2e
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/live_view_browser_test.py ${PROJECT_BINARY_DIR})
+set_tests_properties(live_view_browser_e2e PROPERTIES LABELS e2e TIMEOUT 180)
