@@ -10,7 +10,7 @@
 #                                   suite there (any report halts the test that caused it)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-bash "$here/deploy/setup.sh"
+bash "$here/deploy/setup.sh" --test-packages
 cd "$here"
 
 if [ -n "${CI:-}" ]; then
