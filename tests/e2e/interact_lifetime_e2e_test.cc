@@ -312,7 +312,9 @@ TEST_F(InteractLifetimeE2eTest, EndingTheStreamStopsLiveStreamlinesMidComputatio
     auto full = client_->ComputeStreamlines(Unary(live, session_));
     client_->SetRequestId("");
     EXPECT_TRUE(full.ok()) << full.status();
-    if (full.ok()) EXPECT_TRUE(client_->DeleteObject(full->object()).ok());
+    if (full.ok()) {
+      EXPECT_TRUE(client_->DeleteObject(full->object()).ok());
+    }
     return std::string("lifetime-full-lines");
   });
 }
