@@ -23,6 +23,7 @@
 
 #include "client/cpp/clearflow_client.h"
 #include "tests/e2e/server_process.h"
+#include "tests/renderer_requirement.h"
 
 namespace clearflow::testing {
 namespace {
@@ -231,7 +232,7 @@ class InteractLifetimeE2eTest : public ::testing::Test {
     while (probe->Read(&frame)) {
     }
     const absl::Status s = probe->Finish();
-    if (s.code() == absl::StatusCode::kUnavailable) GTEST_SKIP() << s;
+    if (SaysNoRenderer(s.message())) CLEARFLOW_SKIP_WITHOUT_RENDERER(s.ToString());
     ASSERT_TRUE(s.ok()) << s;
   }
 
@@ -371,7 +372,7 @@ TEST(InteractShutdownE2eTest, TheRequestInHandIsAnsweredThenStreamsEndUnavailabl
   v1::Frame frame;
   if (!idle.stream->Read(&frame)) {
     const grpc::Status s = idle.Finish();
-    if (s.error_code() == grpc::StatusCode::UNAVAILABLE) GTEST_SKIP() << s.error_message();
+    if (SaysNoRenderer(s.error_message())) CLEARFLOW_SKIP_WITHOUT_RENDERER(s.error_message());
     FAIL() << s.error_message();
   }
   TaggedStream busy(*stub, "drain-busy");
