@@ -32,10 +32,15 @@ clearflow_common_library(integrate PUBLIC_DEPS clearflow::field clearflow::mesh 
                          PRIVATE_DEPS OpenMP::OpenMP_CXX)
 clearflow_common_library(surface PUBLIC_DEPS clearflow::integrate clearflow::mesh
                          PRIVATE_DEPS OpenMP::OpenMP_CXX)
+# The orbit camera, its pixel rays and view sets (the renderer draws with the same camera).
+clearflow_common_library(view PUBLIC_DEPS clearflow::math clearflow::mesh)
+# Ray queries (Intel Embree 3) and the occlusion figures computed with them.
+clearflow_common_library(visibility PUBLIC_DEPS clearflow::view clearflow::mesh clearflow::status
+                         PRIVATE_DEPS embree OpenMP::OpenMP_CXX)
 
 # Everything in common/, for the server and tools.
 add_library(clearflow_common INTERFACE)
 target_link_libraries(clearflow_common INTERFACE clearflow::field clearflow::mesh clearflow::io
                       clearflow::derived clearflow::analytic clearflow::integrate
-                      clearflow::surface)
+                      clearflow::surface clearflow::view clearflow::visibility)
 add_library(clearflow::common ALIAS clearflow_common)

@@ -13,6 +13,7 @@ packages=(
   libpng-dev zlib1g-dev
   libegl-dev libgl-dev libgles-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri libgbm1
   libcli11-dev nlohmann-json3-dev
+  libembree-dev
   python3 python3-grpcio python3-protobuf
 )
 

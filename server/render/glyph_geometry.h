@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "Eigen/Core"
+#include "common/math/tube_mesh.h"
 #include "server/render/scene.h"
 
 namespace clearflow::render {
@@ -62,11 +63,7 @@ void AppendRibbon(const std::vector<Vec3f>& line, const std::vector<Vec3f>& norm
                   float width, std::vector<Vec3f>& positions, std::vector<Vec3f>& normals_out,
                   std::vector<float>& scalars_out, std::vector<std::array<unsigned, 3>>& triangles);
 
-// Tube around a polyline with rotation-minimizing (parallel transport) frames, so it does not
-// twist; one ring of `sides` vertices per polyline vertex. Appends to the outputs; scalars_out
-// gets `scalar` values per ring (or 0 when `scalars` is empty).
-void AppendTube(const std::vector<Vec3f>& line, const std::vector<float>& scalars, float radius, int sides,
-                std::vector<Vec3f>& positions, std::vector<Vec3f>& normals, std::vector<float>& scalars_out,
-                std::vector<std::array<unsigned, 3>>& triangles);
+// AppendTube (common/math/tube_mesh.h): the tubes' triangles, shared with the visibility rays.
+using math::AppendTube;
 
 }  // namespace clearflow::render

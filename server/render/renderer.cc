@@ -503,30 +503,11 @@ absl::StatusOr<Frame> Renderer::Render(const PreparedScene& base, const Camera& 
   const Targets& t = im.targets;
 
   // Near / far from the scene box in view space, so depth precision follows the scene.
+  // (common/view: the visibility rays clip to the same range.)
+  const view::DepthRange depth = view::FitDepthRange(cam, scene.bounds_min(), scene.bounds_max());
+  const float z_near = depth.z_near, z_far = depth.z_far;
   const float aspect = static_cast<float>(w) / static_cast<float>(h);
   const Eigen::Matrix4f view = cam.ViewMatrix();
-  float zmin = std::numeric_limits<float>::max(), zmax = std::numeric_limits<float>::lowest();
-  for (int c = 0; c < 8; ++c) {
-    const Vec3f p((c & 1) ? scene.bounds_max().x() : scene.bounds_min().x(),
-                  (c & 2) ? scene.bounds_max().y() : scene.bounds_min().y(),
-                  (c & 4) ? scene.bounds_max().z() : scene.bounds_min().z());
-    const float d = -(view * p.homogeneous()).z();
-    zmin = std::min(zmin, d);
-    zmax = std::max(zmax, d);
-  }
-  // A flat scene seen face-on (a slice, a reformed surface, a band) has no depth extent: the
-  // planes then keep 1% of the scene's size between them (with 1e-6 of the distance the near and
-  // far planes rounded onto the geometry and clipped all of it).
-  const float diagonal = (scene.bounds_max() - scene.bounds_min()).norm();
-  const float span = std::max({zmax - zmin, 0.01f * diagonal, 1e-6f * std::max(1.0f, std::abs(zmax))});
-  float z_near, z_far;
-  if (cam.projection == Projection::kPerspective) {
-    z_far = std::max(zmax + 0.02f * span, 1e-4f);
-    z_near = std::max(zmin - 0.02f * span, z_far * 1e-4f);
-  } else {
-    z_near = zmin - 0.02f * span;
-    z_far = zmax + 0.02f * span;
-  }
   const Eigen::Matrix4f proj = cam.ProjectionMatrix(aspect, z_near, z_far);
   const Eigen::Vector2f range(z_near, z_far);
 

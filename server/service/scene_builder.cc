@@ -6,6 +6,7 @@
 #include "absl/strings/str_cat.h"
 #include "common/math/curve_frames.h"
 #include "common/status/status_macros.h"
+#include "common/view/line_widths.h"
 #include "server/render/renderer.h"
 
 namespace clearflow::server {
@@ -90,11 +91,10 @@ absl::StatusOr<render::Scene> BuildScene(SessionStore& sessions, const std::stri
     objects.push_back(*object);
   }
 
-  // Scene size sets the automatic tube width.
-  Eigen::Vector3f lo = Eigen::Vector3f::Constant(INFINITY), hi = -lo;
-  for (const auto& o : objects)
-    for (const auto& p : o->geometry.points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  const float scene_size = lo.allFinite() ? (hi - lo).norm() : 1.0f;
+  // Scene size sets the automatic tube width (common/view: the visibility rays use the same).
+  std::vector<const mesh::PolyData*> geometries;
+  for (const auto& o : objects) geometries.push_back(&o->geometry);
+  const float scene_size = view::SceneDiagonal(geometries);
 
   render::Scene scene;
   for (int i = 0; i < items.size(); ++i) {
@@ -163,9 +163,9 @@ absl::StatusOr<render::Scene> BuildScene(SessionStore& sessions, const std::stri
       const bool ribbon = style == v1::LINE_STYLE_RIBBON, lit_line = style == v1::LINE_STYLE_LINE;
       lines.style = ribbon ? render::LineStyle::kRibbon : lit_line ? render::LineStyle::kLitLine : render::LineStyle::kTube;
       lines.width = item.line_width() > 0 ? float(item.line_width())
-                    : ribbon              ? scene_size / 60.0f
-                    : lit_line            ? 2.0f
-                                          : scene_size / 300.0f;
+                    : ribbon              ? view::AutomaticRibbonWidth(scene_size)
+                    : lit_line            ? view::kAutomaticLitLinePixels
+                                          : view::AutomaticTubeWidth(scene_size);
       // Ribbons: twisted with the flow when the curves carry velocity and vorticity, else across
       // their normals array, else (no normals) rotation-minimizing.
       const mesh::DataArray* velocity = ribbon ? Vector3Array(g, "velocity") : nullptr;

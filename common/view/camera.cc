@@ -1,12 +1,13 @@
-#include "server/render/camera.h"
+#include "common/view/camera.h"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "Eigen/Geometry"
 
-namespace clearflow::render {
+namespace clearflow::view {
 namespace {
 constexpr float kDeg = std::numbers::pi_v<float> / 180.0f;
 }  // namespace
@@ -90,4 +91,29 @@ Eigen::Matrix4f Camera::ProjectionMatrix(float aspect, float z_near, float z_far
   return p;
 }
 
-}  // namespace clearflow::render
+DepthRange FitDepthRange(const Camera& camera, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
+  const Eigen::Matrix4f view = camera.ViewMatrix();
+  float zmin = std::numeric_limits<float>::max(), zmax = std::numeric_limits<float>::lowest();
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3f p((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(), (c & 4) ? hi.z() : lo.z());
+    const float d = -(view * p.homogeneous()).z();
+    zmin = std::min(zmin, d);
+    zmax = std::max(zmax, d);
+  }
+  // A flat scene seen face-on (a slice, a reformed surface, a band) has no depth extent: the
+  // planes then keep 1% of the scene's size between them (with 1e-6 of the distance the near and
+  // far planes rounded onto the geometry and clipped all of it).
+  const float diagonal = (hi - lo).norm();
+  const float span = std::max({zmax - zmin, 0.01f * diagonal, 1e-6f * std::max(1.0f, std::abs(zmax))});
+  DepthRange r;
+  if (camera.projection == Projection::kPerspective) {
+    r.z_far = std::max(zmax + 0.02f * span, 1e-4f);
+    r.z_near = std::max(zmin - 0.02f * span, r.z_far * 1e-4f);
+  } else {
+    r.z_near = zmin - 0.02f * span;
+    r.z_far = zmax + 0.02f * span;
+  }
+  return r;
+}
+
+}  // namespace clearflow::view
