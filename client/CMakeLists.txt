@@ -18,7 +18,7 @@ target_link_libraries(clearflow_live_view PUBLIC absl::status absl::statusor
 add_executable(clearflow cpp/main.cc cpp/cli/cli_context.cc cpp/cli/dataset_verbs.cc
                cpp/cli/integral_verbs.cc cpp/cli/session_verbs.cc
                cpp/cli/interactive_verbs.cc cpp/cli/family_verbs.cc
-               cpp/cli/operation_verbs.cc)
+               cpp/cli/operation_verbs.cc cpp/cli/visibility_verbs.cc)
 target_link_libraries(clearflow PRIVATE clearflow::client clearflow::live_view CLI11::CLI11 nlohmann_json::nlohmann_json
                       absl::strings
                       clearflow::warnings)
@@ -27,10 +27,12 @@ target_link_libraries(clearflow PRIVATE clearflow::client clearflow::live_view C
 # to a copy of the hand-written package, so `PYTHONPATH=build/python /usr/bin/python3` works.
 find_program(CLEARFLOW_GRPC_PYTHON_PLUGIN grpc_python_plugin REQUIRED)
 set(py_out ${PROJECT_BINARY_DIR}/python)
-set(py_proto ${PROJECT_SOURCE_DIR}/proto/clearflow/v1/clearflow_service.proto)
+set(py_proto ${PROJECT_SOURCE_DIR}/proto/clearflow/v1/clearflow_service.proto
+             ${PROJECT_SOURCE_DIR}/proto/clearflow/v1/visibility.proto)
 file(GLOB py_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/clearflow/*.py)
 set(py_generated ${py_out}/clearflow/v1/clearflow_service_pb2.py
-                 ${py_out}/clearflow/v1/clearflow_service_pb2_grpc.py)
+                 ${py_out}/clearflow/v1/clearflow_service_pb2_grpc.py
+                 ${py_out}/clearflow/v1/visibility_pb2.py)
 add_custom_command(
   OUTPUT ${py_generated} ${py_out}/clearflow/v1/__init__.py
   COMMAND ${CMAKE_COMMAND} -E make_directory ${py_out}/clearflow/v1
@@ -39,7 +41,7 @@ add_custom_command(
           --plugin=protoc-gen-grpc_python=${CLEARFLOW_GRPC_PYTHON_PLUGIN} ${py_proto}
   COMMAND ${CMAKE_COMMAND} -E touch ${py_out}/clearflow/v1/__init__.py
   DEPENDS ${py_proto}
-  COMMENT "protoc (python) clearflow_service.proto")
+  COMMENT "protoc (python) clearflow_service.proto visibility.proto")
 add_custom_command(
   OUTPUT ${py_out}/clearflow/.copied
   COMMAND ${CMAKE_COMMAND} -E copy ${py_sources} ${py_out}/clearflow/

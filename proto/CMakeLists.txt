@@ -1,6 +1,7 @@
 # clearflow::proto: C++ messages and gRPC stubs generated from proto/clearflow/v1/*.proto.
 # The Python client generates its stubs from the same files (client/python).
-set(clearflow_protos ${CMAKE_CURRENT_SOURCE_DIR}/clearflow/v1/clearflow_service.proto)
+set(clearflow_protos ${CMAKE_CURRENT_SOURCE_DIR}/clearflow/v1/clearflow_service.proto
+                     ${CMAKE_CURRENT_SOURCE_DIR}/clearflow/v1/visibility.proto)
 set(clearflow_proto_out ${CMAKE_CURRENT_BINARY_DIR}/gen)
 file(MAKE_DIRECTORY ${clearflow_proto_out})
 set(generated)

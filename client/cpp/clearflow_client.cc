@@ -232,6 +232,12 @@ absl::StatusOr<v1::RenderResponse> ClearFlowClient::Render(const v1::RenderReque
                                                       request);
 }
 
+absl::StatusOr<v1::ComputeVisibilityResponse> ClearFlowClient::ComputeVisibility(
+    const v1::ComputeVisibilityRequest& request) {
+  return Unary<v1::ComputeVisibilityRequest, v1::ComputeVisibilityResponse>(
+      &v1::ClearFlowService::Stub::ComputeVisibility, request);
+}
+
 std::unique_ptr<InteractStream> ClearFlowClient::Interact() {
   auto context = NewContext();
   auto stream = stub_->Interact(context.get());

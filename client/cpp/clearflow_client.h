@@ -81,6 +81,9 @@ class ClearFlowClient {
   absl::StatusOr<std::string> GetObjectGeometry(const std::string& name);
   absl::Status DeleteObject(const std::string& name);
   absl::StatusOr<v1::RenderResponse> Render(const v1::RenderRequest& request);
+  // Occlusion figures of session objects (visibility.proto).
+  absl::StatusOr<v1::ComputeVisibilityResponse> ComputeVisibility(
+      const v1::ComputeVisibilityRequest& request);
   // Opens the interactive stream (the deadline applies to the whole stream).
   std::unique_ptr<InteractStream> Interact();
   // Uploads .vtp bytes into a session as an object.

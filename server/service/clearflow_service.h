@@ -88,6 +88,10 @@ class ClearFlowServiceImpl final
   grpc::Status ComputeTimeSurfaces(grpc::ServerContext* context,
                                    const v1::ComputeTimeSurfacesRequest* request,
                                    v1::ComputeFamilyResponse* response) override;
+  // visibility_handler.cc: occlusion figures of session objects (common/visibility).
+  grpc::Status ComputeVisibility(grpc::ServerContext* context,
+                                 const v1::ComputeVisibilityRequest* request,
+                                 v1::ComputeVisibilityResponse* response) override;
   // operation_handlers.cc. Served on gRPC's threads, not the pool: a watcher must not wait
   // behind the job it watches.
   grpc::Status WatchOperation(grpc::ServerContext* context,
@@ -139,6 +143,8 @@ class ClearFlowServiceImpl final
                                    Call* call = nullptr);
   absl::Status HandleRender(const v1::RenderRequest& request, v1::RenderResponse& response,
                             Call* call = nullptr);
+  absl::Status HandleVisibility(const v1::ComputeVisibilityRequest& request,
+                                v1::ComputeVisibilityResponse& response, Call* call = nullptr);
   // family_handlers.cc; `control` may be null.
   absl::Status HandlePathlines(const v1::ComputePathlinesRequest& request,
                                v1::ComputeStreamlinesResponse& response,

@@ -1,0 +1,127 @@
+// End to end: `clearflow visibility` on meshes the test writes and imports (two concentric
+// spheres: closed forms), and bad requests name the field while the server keeps serving.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include <nlohmann/json.hpp>
+
+#include "client/cpp/clearflow_client.h"
+#include "common/io/vtp_writer.h"
+#include "common/visibility/ray_scene.h"
+#include "tests/e2e/cli_suite.h"
+#include "tests/unit/visibility/test_meshes.h"
+
+namespace clearflow::testing {
+namespace {
+
+using nlohmann::json;
+
+class VisibilityE2eTest : public CliSuite {
+ protected:
+  static void SetUpTestSuite() {
+    StartServer({});
+    outer_ = visibility::testing::Sphere(Eigen::Vector3f::Zero(), 1.0f, 80, 160);
+    inner_ = visibility::testing::Sphere(Eigen::Vector3f::Zero(), 0.5f, 40, 80);
+    ASSERT_TRUE(io::WriteVtp(outer_, Path("outer.vtp")).ok());
+    ASSERT_TRUE(io::WriteVtp(inner_, Path("inner.vtp")).ok());
+  }
+  static std::string NewSession() { return CliJson({"session-create"}).at("name"); }
+  static std::string Import(const std::string& session, const std::string& file) {
+    return CliJson({"import", "--session", session, Path(file)}).at("object");
+  }
+  static inline mesh::PolyData outer_, inner_;
+};
+
+TEST_F(VisibilityE2eTest, ConcentricSpheresGiveTheClosedFormsOverAViewSet) {
+  const std::string s = NewSession();
+  const std::string outer = Import(s, "outer.vtp"), inner = Import(s, "inner.vtp");
+  const json r = CliJson({"visibility", "--session", s, "--item", outer, "--item", inner, "--views", "6",
+                          "--width", "640", "--height", "480"});
+  ASSERT_EQ(r.at("views").size(), 6u);
+  // Render's fit: the box's bounding sphere (radius sqrt(3) * 1.1) fills the 30-degree view.
+  const double d = std::sqrt(3.0) * 1.1 / std::sin(15 * std::numbers::pi / 180);
+  const double expected = 0.5 * (1 - 1 / d);
+  for (const json& v : r.at("views")) {
+    for (const char* key : {"azimuth", "elevation", "coverage", "depth_complexity_mean", "depth_complexity_max", "items"})
+      EXPECT_TRUE(v.contains(key)) << key;
+    const json& items = v.at("items");
+    ASSERT_EQ(items.size(), 2u);
+    EXPECT_EQ(items[0].at("object"), outer);
+    EXPECT_NEAR(items[0].at("visible_area_fraction").get<double>(), expected, 0.02 * expected);
+    EXPECT_EQ(items[1].at("visible_area_fraction").get<double>(), 0.0);
+    EXPECT_EQ(items[1].at("occluded_fraction").get<double>(), 1.0);
+    EXPECT_EQ(items[1].at("occluded_by").at(outer).get<double>(), 1.0);
+    EXPECT_EQ(items[0].at("occluded_fraction").get<double>(), 0.0);
+    EXPECT_EQ(v.at("depth_complexity_max").get<double>(), 4.0);
+    EXPECT_GT(v.at("depth_complexity_mean").get<double>(), 2.0);
+    EXPECT_LT(v.at("depth_complexity_mean").get<double>(), 4.0);
+  }
+  const json& mean = r.at("mean");
+  EXPECT_TRUE(mean.at("azimuth").is_null());
+  double coverage = 0;
+  for (const json& v : r.at("views")) coverage += v.at("coverage").get<double>() / 6;
+  EXPECT_NEAR(mean.at("coverage").get<double>(), coverage, 1e-12);
+  EXPECT_NEAR(mean.at("items")[0].at("visible_area_fraction").get<double>(), expected, 0.015 * expected);
+  EXPECT_GT(r.at("seconds").get<double>(), 0);
+  EXPECT_EQ(r.at("rays").get<uint64_t>(), 2ull * 6 * 640 * 480);
+}
+
+TEST_F(VisibilityE2eTest, BadRequestsNameTheFieldAndTheServerKeepsServing) {
+  const std::string s = NewSession();
+  const std::string outer = Import(s, "outer.vtp");
+  mesh::PolyData points;
+  points.points = {Eigen::Vector3f::Zero(), Eigen::Vector3f::Ones()};
+  ASSERT_TRUE(io::WriteVtp(points, Path("points.vtp")).ok());
+  const std::string dots = Import(s, "points.vtp");
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--item", outer, "--views", "0"}, "views must be in [1, 1024], got 0"},
+      {{"--item", outer, "--views", "1025"}, "views must be in [1, 1024], got 1025"},
+      {{"--item", outer, "--width", "9000"}, "width and height must be in [1, 8192]"},
+      {{"--item", dots}, "items[0] '" + dots + "' holds only points"},
+      {{"--item", outer, "--elevation", "90"}, "camera.elevation_deg"},
+  };
+  for (const auto& [extra, message] : cases) {
+    std::vector<std::string> args = {"visibility", "--session", s};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const CommandResult r = Cli(args);
+    EXPECT_EQ(r.exit_code, 2) << message << ": " << r.err;
+    EXPECT_NE(r.err.find("INVALID_ARGUMENT"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+  }
+  const CommandResult missing = Cli({"visibility", "--session", s, "--item", s + "/objects/99"});
+  EXPECT_EQ(missing.exit_code, 3) << missing.err;
+  EXPECT_NE(missing.err.find("items[0]"), std::string::npos) << missing.err;
+
+  client::ClearFlowClient client(server_->address());
+  v1::ComputeVisibilityRequest empty;
+  empty.set_session(s);
+  auto no_items = client.ComputeVisibility(empty);
+  EXPECT_EQ(no_items.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(no_items.status().message().find("items must name at least one object"), std::string::npos);
+
+  // A non-finite vertex: refused on import, or by ComputeVisibility naming the point.
+  mesh::PolyData nan = visibility::testing::Square(Eigen::Vector3f::Zero(), Eigen::Vector3f::UnitX(),
+                                                   Eigen::Vector3f::UnitZ(), 1, 1);
+  nan.points[3].x() = NAN;
+  ASSERT_TRUE(io::WriteVtp(nan, Path("nan.vtp")).ok());
+  const CommandResult imported = Cli({"--json", "import", "--session", s, Path("nan.vtp")});
+  if (imported.exit_code == 0) {
+    const std::string name = json::parse(imported.out).at("object");
+    const CommandResult r = Cli({"visibility", "--session", s, "--item", outer, "--item", name});
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("items[1].points[3] is not finite"), std::string::npos) << r.err;
+  } else {
+    EXPECT_EQ(imported.exit_code, 2) << imported.err;
+    EXPECT_NE(imported.err.find("INVALID_ARGUMENT"), std::string::npos) << imported.err;
+  }
+  // Still serving: a small request succeeds.
+  const json ok = CliJson({"visibility", "--session", s, "--item", outer, "--width", "64", "--height", "48"});
+  EXPECT_EQ(ok.at("views").size(), 1u);
+}
+
+}  // namespace
+}  // namespace clearflow::testing
