@@ -1,5 +1,6 @@
-// End to end: `clearflow visibility` on meshes the test writes and imports (two concentric
-// spheres: closed forms), and bad requests name the field while the server keeps serving.
+// End to end: `clearflow visibility` and `render --depth-complexity` on meshes the test writes
+// and imports (two concentric spheres: closed forms), the pixels of the two agree with Render's
+// (--pick), and bad requests name the field while the server keeps serving.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,6 +13,7 @@
 #include "client/cpp/clearflow_client.h"
 #include "common/io/vtp_writer.h"
 #include "common/visibility/ray_scene.h"
+#include "server/render/image.h"
 #include "tests/e2e/cli_suite.h"
 #include "tests/unit/visibility/test_meshes.h"
 
@@ -68,6 +70,69 @@ TEST_F(VisibilityE2eTest, ConcentricSpheresGiveTheClosedFormsOverAViewSet) {
   EXPECT_NEAR(mean.at("items")[0].at("visible_area_fraction").get<double>(), expected, 0.015 * expected);
   EXPECT_GT(r.at("seconds").get<double>(), 0);
   EXPECT_EQ(r.at("rays").get<uint64_t>(), 2ull * 6 * 640 * 480);
+}
+
+// The depth-complexity picture shows what Render draws: at every picked pixel the picture has
+// layers exactly where Render's pick hits, and the picked point lies on that pixel's ray.
+TEST_F(VisibilityE2eTest, DepthComplexityPixelsAreRendersPixels) {
+  const std::string s = NewSession();
+  const std::string outer = Import(s, "outer.vtp"), inner = Import(s, "inner.vtp");
+  const int w = 320, h = 240;
+  std::vector<std::string> args = {"render", "--session", s, "--item", outer, "--item", inner, "--width",
+                                   std::to_string(w), "--height", std::to_string(h), "--out", Path("shaded.png")};
+  // A row through the centre, across the silhouette, and a few pixels elsewhere.
+  std::vector<std::pair<int, int>> pixels;
+  for (int x = 60; x < 260; x += 3) pixels.emplace_back(x, h / 2);
+  for (int y = 40; y < 200; y += 7) pixels.emplace_back(w / 2 + 17, y);
+  for (const auto& [x, y] : pixels) args.insert(args.end(), {"--pick", std::to_string(x) + "," + std::to_string(y)});
+  args.insert(args.begin(), "--json");
+  const CommandResult rendered = Cli(args);
+  if (rendered.exit_code != 0 && rendered.err.find("UNAVAILABLE") != std::string::npos)
+    GTEST_SKIP() << "no EGL renderer: " << rendered.err;
+  ASSERT_EQ(rendered.exit_code, 0) << rendered.err;
+  const json picks = json::parse(rendered.out).at("picks");
+  ASSERT_EQ(picks.size(), pixels.size());
+
+  const json dc = CliJson({"render", "--session", s, "--item", outer, "--item", inner, "--width", std::to_string(w),
+                           "--height", std::to_string(h), "--depth-complexity", "--out", Path("layers.png")});
+  EXPECT_EQ(dc.at("depth_complexity_max").get<double>(), 4.0);
+  std::ifstream file(Path("layers.png"), std::ios::binary);
+  const std::vector<uint8_t> png((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  auto image = render::DecodePng(png);
+  ASSERT_TRUE(image.ok()) << image.status();
+  ASSERT_EQ(image->width, w);
+  ASSERT_EQ(image->height, h);
+  const uint8_t* background = image->Pixel(2, 2);  // a corner: no layers
+  auto has_layers = [&](int x, int y) {
+    const uint8_t* p = image->Pixel(x, y);
+    return p[0] != background[0] || p[1] != background[1] || p[2] != background[2];
+  };
+  // The same scene as the server builds: the camera Render fits, its clip planes, its rays.
+  const visibility::SceneItem items[] = {{"outer", &outer_}, {"inner", &inner_}};
+  auto scene = visibility::RayScene::Build(items);
+  ASSERT_TRUE(scene.ok());
+  view::Camera camera;  // render's defaults: azimuth 30, elevation 25, zoom 1
+  camera.FitToBounds(scene->fit_lo(), scene->fit_hi(), float(w) / float(h));
+  const view::PixelRays rays(camera, w, h, view::FitDepthRange(camera, scene->vertex_lo(), scene->vertex_hi()));
+  int hits = 0;
+  for (size_t i = 0; i < pixels.size(); ++i) {
+    const auto [x, y] = pixels[i];
+    const bool hit = picks[i].at("hit").get<bool>();
+    EXPECT_EQ(has_layers(x, y), hit) << x << "," << y;
+    if (!hit) continue;
+    ++hits;
+    const Eigen::Vector3f p(picks[i].at("point")[0].get<float>(), picks[i].at("point")[1].get<float>(),
+                            picks[i].at("point")[2].get<float>());
+    const view::Ray ray = rays.At(x, y);
+    const float t = (p - ray.origin).dot(ray.direction);
+    EXPECT_LT((ray.origin + t * ray.direction - p).norm(), 2e-3f) << x << "," << y;  // on the ray
+    std::vector<visibility::Hit> crossings;
+    scene->AllHits(ray, crossings);
+    ASSERT_FALSE(crossings.empty());
+    EXPECT_NEAR(crossings[0].t, t, 0.02f) << x << "," << y;  // the first crossing is the picked point
+  }
+  EXPECT_GT(hits, 20);
+  EXPECT_LT(hits, int(pixels.size()));
 }
 
 TEST_F(VisibilityE2eTest, BadRequestsNameTheFieldAndTheServerKeepsServing) {

@@ -38,12 +38,30 @@ struct RenderOptions {
   std::vector<std::string> items;
   double azimuth = 30, elevation = 25, zoom = 1;
   bool orthographic = false, silhouettes = false, legend = false, lines = false, ribbons = false;
+  bool depth_complexity = false;
   uint32_t width = 1024, height = 768;
   std::vector<std::string> picks;
   std::string out;
 };
 
+// --depth-complexity: the per-pixel layer count of the same view (ray queries, visibility_verbs.cc).
+int RunDepthComplexity(CliContext& c, const RenderOptions& o) {
+  std::vector<std::string> objects;
+  for (const std::string& spec : o.items) {
+    auto item = ParseRenderItem(spec, false);
+    if (!item.ok()) return Fail(item.status());
+    objects.push_back(item->object());
+  }
+  v1::Camera camera;
+  camera.set_azimuth_deg(o.azimuth);
+  camera.set_elevation_deg(o.elevation);
+  camera.set_zoom(o.zoom);
+  camera.set_orthographic(o.orthographic);
+  return RunDepthComplexityRender(c, o.session, objects, camera, o.width, o.height, o.out);
+}
+
 int RunRender(CliContext& c, const RenderOptions& o) {
+  if (o.depth_complexity) return RunDepthComplexity(c, o);
   v1::RenderRequest request;
   request.set_session(o.session);
   for (const std::string& spec : o.items) {
@@ -211,7 +229,15 @@ void AddSessionVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs) {
         ->excludes("--lines");
     command->add_option("--width", o->width, "pixels")->capture_default_str();
     command->add_option("--height", o->height, "pixels")->capture_default_str();
-    command->add_option("--pick", o->picks, "X,Y pixel to turn into a 3D point (repeatable)");
+    auto* pick = command->add_option("--pick", o->picks, "X,Y pixel to turn into a 3D point (repeatable)");
+    command
+        ->add_flag("--depth-complexity", o->depth_complexity,
+                   "write the per-pixel depth complexity (surface layers each pixel's ray crosses; curves as "
+                   "tubes) as a colour map with a legend instead of the shaded view")
+        ->excludes("--lines")
+        ->excludes("--ribbons")
+        ->excludes("--silhouettes")
+        ->excludes(pick);
     command->add_option("--out", o->out, "output .png path")->required();
     AddJsonFlag(command, c);
     verbs.push_back({command, [&c, o] { return RunRender(c, *o); }});
