@@ -28,8 +28,10 @@ from clearflow.results import (ObjectInfo, Pick, RenderResult, SessionInfo, Stre
                                StreamSurfaceResult)
 from clearflow.session import Session
 from clearflow.progress import Progress
+from clearflow.visibility import ItemVisibility, ViewVisibility, VisibilityResult
 
 __all__ = ["ArrayInfo", "COLOR_MAPS", "Camera", "ClearFlowError", "Client", "Dataset",
            "DatasetSummary", "Frame", "ObjectInfo", "Pick", "RenderItem", "RenderResult", "Session",
            "SessionInfo", "Stats", "StreamSurfaceResult", "StreamlinesResult", "View",
-           "FamilyMember", "FamilyResult", "Live", "TimeRange", "Progress"]
+           "FamilyMember", "FamilyResult", "Live", "TimeRange", "Progress", "ItemVisibility",
+           "ViewVisibility", "VisibilityResult"]

@@ -6,7 +6,7 @@
 """
 from typing import List, Optional
 
-from clearflow import params, results
+from clearflow import params, results, visibility
 from clearflow.results import ObjectInfo, SessionInfo
 from clearflow.v1 import clearflow_service_pb2 as pb
 
@@ -79,6 +79,30 @@ class Session:
     def render(self, items, **kwargs):
         """Client.render with this session (same keyword arguments)."""
         return self._client.render(self, items, **kwargs)
+
+    def visibility(self, items, views: Optional[int] = None, camera=None, width: int = 1024,
+                   height: int = 768, curves: str = "tubes", line_width: float = 0.0,
+                   depth_complexity_image: bool = False) -> "visibility.VisibilityResult":
+        """ComputeVisibility: occlusion figures of objects of this session.
+
+        items: object names, results of streamlines()/stream_surface(), ObjectInfos or
+            RenderItems (only the object counts).
+        views: N cameras spread evenly over the sphere around the scene (1..1024); None = the
+            one camera.
+        camera: Camera or dict as for render (azimuth 30, elevation 25 when None); with views,
+            its zoom, projection and pivot still apply.
+        curves: "tubes" (as render draws them) or "skip".
+        depth_complexity_image: also return the first view's per-pixel layer count as a PNG
+            (result.depth_complexity_png).
+
+        Returns a VisibilityResult (views, mean, seconds; to_dict() has the keys of
+        `clearflow --json visibility`). INVALID_ARGUMENT names the field: items that are
+        points only, non-finite vertices, views outside [1, 1024], the image size.
+        """
+        r = self._client._call("ComputeVisibility", visibility.request(
+            self, items, views=views, camera=camera, width=width, height=height, curves=curves,
+            line_width=line_width, depth_complexity_image=depth_complexity_image))
+        return visibility.result(r)
 
     def import_object(self, vtp, dataset: str = "") -> ObjectInfo:
         """ImportObject: uploads a .vtp (bytes, or a path to read) as an object of kind
