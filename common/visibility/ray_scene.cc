@@ -73,13 +73,16 @@ struct ItemMesh {
   std::vector<std::array<unsigned, 3>> triangles;
 };
 
-absl::Status CheckPoint(const mesh::PolyData& g, int64_t p, const std::string& label, const char* used_by) {
+// Point p as used by element `element` of `kind` ("triangles", "lines"): in range and finite.
+// The message is only formatted on failure: this runs for every corner of every triangle.
+absl::Status CheckPoint(const mesh::PolyData& g, int64_t p, const std::string& label, const char* kind,
+                        size_t element) {
   if (p < 0 || p >= g.NumPoints())
-    return absl::InvalidArgumentError(absl::StrCat(label, ": ", used_by, " uses point ", p, ", outside [0, ",
-                                                   g.NumPoints(), ")"));
+    return absl::InvalidArgumentError(absl::StrCat(label, ": ", kind, "[", element, "] uses point ", p,
+                                                   ", outside [0, ", g.NumPoints(), ")"));
   if (!g.points[size_t(p)].allFinite())
-    return absl::InvalidArgumentError(
-        absl::StrCat(label, ".points[", p, "] is not finite (NaN or Inf), used by ", used_by));
+    return absl::InvalidArgumentError(absl::StrCat(label, ".points[", p, "] is not finite (NaN or Inf), used by ",
+                                                   kind, "[", element, "]"));
   return absl::OkStatus();
 }
 
@@ -103,8 +106,7 @@ absl::Status ValidateItem(const SceneItem& item, size_t i, bool tubes) {
                                                    std::numeric_limits<unsigned>::max() - 1));
   for (size_t t = 0; t < g.triangles.size(); ++t)
     for (int k = 0; k < 3; ++k)
-      if (absl::Status s = CheckPoint(g, g.triangles[t][size_t(k)], label, absl::StrCat("triangles[", t, "]").c_str());
-          !s.ok())
+      if (absl::Status s = CheckPoint(g, g.triangles[t][size_t(k)], label, "triangles", t); !s.ok())
         return with_name(s);
   bool any_curve = false;
   if (tubes)
@@ -113,8 +115,7 @@ absl::Status ValidateItem(const SceneItem& item, size_t i, bool tubes) {
       if (e - b < 2) continue;  // an empty curve (seed outside the domain): the renderer draws nothing
       any_curve = true;
       for (int64_t k = b; k < e; ++k)
-        if (absl::Status s = CheckPoint(g, g.line_connectivity[size_t(k)], label, absl::StrCat("lines[", l, "]").c_str());
-            !s.ok())
+        if (absl::Status s = CheckPoint(g, g.line_connectivity[size_t(k)], label, "lines", size_t(l)); !s.ok())
           return with_name(s);
     }
   if (g.triangles.empty() && !any_curve)
