@@ -25,6 +25,11 @@ endif()
 # time to first frame; bench/run_render_vs_vtk.sh runs it next to VTK's render anchors.
 clearflow_add_bench(clearflow_render_bench SOURCES render_bench.cc LIBS clearflow::render)
 
+# Visibility figures (Embree ray queries) on the render benchmark's mesh at 1024x768, one view and
+# 26; bench/run_visibility_vs_vtk.sh runs it next to VTK's vtkModifiedBSPTree on the same rays.
+clearflow_add_bench(visibility_bench SOURCES visibility_bench.cc
+                    LIBS clearflow::visibility OpenMP::OpenMP_CXX)
+
 # Interact stream: azimuth step -> PNG frame latency (p50/p99) and sustained frames/s against a
 # running server; bench/run_interactive_vs_pvserver.sh runs it next to the pvserver anchor.
 find_package(CLI11 CONFIG REQUIRED)
