@@ -80,6 +80,26 @@ ribbons_obj="$(cf --json streamlines "$dataset" --seeds "$out/ribbon_seeds.csv" 
   cf render --session "$session" --item "$ribbons_obj:speed:YlOrRd" --ribbons --legend \
      --out "$out/stream_ribbons.png" | sed 's/^/  /'
 } >>"$summary" || echo "  (rendering unavailable: see $out/server.log)" >>"$summary"
+# Visibility as figures (issue 13): how much of the streamlines and the stream surface a viewer
+# sees from 26 directions around the scene, how many layers a pixel crosses, who hides whom; and
+# where the layers pile up, as a picture.
+cf --json visibility --session "$session" --item "$lines_obj" --item "$surface_obj" --views 26 \
+   >"$out/visibility.json"
+{
+  echo
+  echo "Visibility over 26 views (visibility.json):"
+  /usr/bin/python3 - "$out/visibility.json" <<'PY'
+import json, sys
+mean = json.load(open(sys.argv[1]))["mean"]
+print(f"  coverage {mean['coverage']:.3f}, depth complexity mean {mean['depth_complexity_mean']:.2f}"
+      f" max {mean['depth_complexity_max']:.1f}")
+for item in mean["items"]:
+    print(f"  {item['object']}: visible area {item['visible_area_fraction']:.3f},"
+          f" occluded {item['occluded_fraction']:.3f}")
+PY
+  cf render --session "$session" --item "$lines_obj" --item "$surface_obj" --depth-complexity \
+     --out "$out/depth_complexity.png" | sed 's/^/  /'
+} >>"$summary" || echo "  (depth-complexity image unavailable: see $out/server.log)" >>"$summary"
 cf session-delete "$session"
 
 kill -TERM "$server_pid"; wait "$server_pid" 2>/dev/null || true

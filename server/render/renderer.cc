@@ -631,11 +631,11 @@ absl::StatusOr<Frame> Renderer::Render(const PreparedScene& base, const Camera& 
     std::memcpy(b, tmp.data(), row);
   }
   if (s.read_depth) {
-    std::vector<float> depth(static_cast<size_t>(w) * static_cast<size_t>(h));
-    glReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
-    frame.depth.resize(depth.size());
+    std::vector<float> depth_rows(static_cast<size_t>(w) * static_cast<size_t>(h));
+    glReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, depth_rows.data());
+    frame.depth.resize(depth_rows.size());
     for (int y = 0; y < h; ++y) {
-      std::memcpy(&frame.depth[static_cast<size_t>(y) * w], &depth[static_cast<size_t>(h - 1 - y) * w],
+      std::memcpy(&frame.depth[static_cast<size_t>(y) * w], &depth_rows[static_cast<size_t>(h - 1 - y) * w],
                   static_cast<size_t>(w) * sizeof(float));
     }
   }
