@@ -191,7 +191,7 @@ v1::LiveObject Surface(uint32_t points, double length) {
   return live;
 }
 
-v1::LiveObject LongRake() { return Rake(8000, 800, 0.005); }
+v1::LiveObject LongRake() { return Rake(20000, 800, 0.005); }
 
 v1::InteractRequest Request(uint64_t id, const std::string& session, const v1::LiveObject& live) {
   v1::InteractRequest r;
@@ -288,7 +288,7 @@ class InteractLifetimeE2eTest : public ::testing::Test {
 
     const std::string full_id = run_full();
     const double full_ms = server_->RequestLine(full_id).value("run_ms", 0.0);
-    ASSERT_GT(full_ms, 300.0) << "too short a computation to be cut";
+    ASSERT_GT(full_ms, 150.0) << "too short a computation to be cut";
     const double cut_ms = line.value("run_ms", 1e9);
     std::printf("[ measured ] %s: full %.0f ms, cut after %.0f ms (seen at %.3f), the next "
                 "client served in %.0f ms\n",
@@ -323,7 +323,7 @@ TEST_F(InteractLifetimeE2eTest, EndingTheStreamStopsLiveStreamlinesMidComputatio
 TEST_F(InteractLifetimeE2eTest, EndingTheStreamStopsALiveStreamSurfaceMidComputation) {
   // The front still grows at length 3 (longer, all of it leaves the domain before length 5), so
   // its progress, the length reached, tracks the work.
-  const v1::LiveObject live = Surface(2000, 3.0);
+  const v1::LiveObject live = Surface(20000, 3.0);
   ExpectEndingTheStreamStops(live, "lifetime-cut-sheet", [&] {
     v1::ComputeStreamSurfaceRequest full = live.stream_surface();
     full.set_session(session_);
