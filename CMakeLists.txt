@@ -44,8 +44,10 @@ add_library(clearflow::warnings ALIAS clearflow_warnings)
 # behaviour or a bad access fails instead of printing and passing.
 set(CLEARFLOW_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list (e.g. address,undefined)")
 if(CLEARFLOW_SANITIZE)
+  # -g1 (line tables) is all a report's stack needs and keeps the instrumented build and its
+  # links far lighter than full debug info; deploy/setup.sh builds it at -O1 for the same reason.
   add_compile_options(-fsanitize=${CLEARFLOW_SANITIZE} -fno-sanitize-recover=all
-                      -fno-omit-frame-pointer -g)
+                      -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=${CLEARFLOW_SANITIZE})
 endif()
 

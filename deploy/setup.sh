@@ -48,9 +48,14 @@ fi
 [ "$build" -eq 1 ] || exit 0
 
 sanitize="${CLEARFLOW_SANITIZE:-}"
+extra=()
+# ccache, where installed, makes a rebuild after a small change seconds instead of minutes.
+command -v ccache >/dev/null && extra+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 if [ -n "$sanitize" ]; then
   build_dir="${CLEARFLOW_BUILD_DIR:-$here/build-asan}"
   build_type="${CLEARFLOW_BUILD_TYPE:-RelWithDebInfo}"
+  # -O1: ASan's recommended level (readable reports) and a cold build about half as long as -O2.
+  extra+=(-DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -DNDEBUG")
 else
   build_dir="${CLEARFLOW_BUILD_DIR:-$here/build}"
   build_type="${CLEARFLOW_BUILD_TYPE:-Release}"
@@ -59,5 +64,5 @@ werror="OFF"
 [ -n "${CI:-}" ] && werror="ON"
 cmake -S "$here" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE="$build_type" \
   -DCLEARFLOW_WERROR="$werror" -DCLEARFLOW_SANITIZE="$sanitize" \
-  -DCLEARFLOW_BUILD_BENCH="$([ -n "$sanitize" ] && echo OFF || echo ON)" >/dev/null
+  -DCLEARFLOW_BUILD_BENCH="$([ -n "$sanitize" ] && echo OFF || echo ON)" "${extra[@]}" >/dev/null
 cmake --build "$build_dir" -j "${CLEARFLOW_JOBS:-2}"

@@ -405,31 +405,38 @@ TEST(ServerLogE2eTest, OneJsonLinePerRequestAndAGracefulDrain) {
   c.SetRequestId("log-missing-1");
   EXPECT_EQ(c.GetDataset("builtin/nope").status().code(), absl::StatusCode::kNotFound);
   // A call in flight when SIGTERM arrives still completes.
-  c.SetRequestId("log-drain-1");
+  // The session gets an id of its own: were it "log-drain-1" too, the wait below would see that
+  // finished call and stop the server before the streamlines arrived (the test's old flake).
+  c.SetRequestId("log-session-1");
   auto session = c.CreateSession(0);
   ASSERT_TRUE(session.ok());
+  c.SetRequestId("log-drain-1");
   v1::ComputeStreamlinesRequest request = LongStreamlines(session->name());
   request.mutable_seeds()->DeleteSubrange(10'000, request.seeds_size() - 10'000);
   auto in_flight = std::async(std::launch::async, [&] { return c.ComputeStreamlines(request); });
   // SIGTERM once the server has the call (a fixed sleep could stop it before the call arrived).
-  ASSERT_TRUE(WaitForAt(server->address(), "log-drain-1", [](const v1::OperationProgress&) { return true; }))
+  ASSERT_TRUE(WaitForAt(server->address(), "log-drain-1",
+                        [](const v1::OperationProgress& p) { return !p.done(); }))
       << "the call never reached the server";
   const int exit_code = server->Stop();
   auto drained = in_flight.get();
-  EXPECT_TRUE(drained.ok()) << drained.status();
+  const bool drained_ok = drained.ok();
   EXPECT_EQ(exit_code, 0);
 
   std::ifstream in(path);
   std::string line;
   std::map<std::string, json> requests;
   std::vector<std::string> messages;
+  std::string whole_log;
   while (std::getline(in, line)) {
+    whole_log += line + "\n";
     const json j = json::parse(line);  // every line is one JSON object
     ASSERT_TRUE(j.contains("ts") && j.contains("level") && j.contains("msg")) << line;
     messages.push_back(j.at("msg"));
     if (j.at("msg") == "request") requests[j.at("request_id")] = j;
   }
   std::remove(path);
+  SCOPED_TRACE("the server's log:\n" + whole_log);
   ASSERT_TRUE(requests.count("log-ok-1"));
   const json& ok = requests["log-ok-1"];
   EXPECT_EQ(ok.at("method"), "ComputeAttributeStats");
@@ -444,12 +451,14 @@ TEST(ServerLogE2eTest, OneJsonLinePerRequestAndAGracefulDrain) {
   EXPECT_NE(requests["log-missing-1"].at("error").get<std::string>().find("builtin/nope"),
             std::string::npos);
   ASSERT_TRUE(requests.count("log-drain-1"));
+  EXPECT_EQ(requests["log-drain-1"].at("method"), "ComputeStreamlines");
   EXPECT_EQ(requests["log-drain-1"].at("code"), "OK");
   ASSERT_FALSE(messages.empty());
   auto at = [&](const char* msg) { return std::find(messages.begin(), messages.end(), msg); };
   EXPECT_LT(at("listening"), at("draining"));
   EXPECT_NE(at("draining"), messages.end());
   EXPECT_EQ(messages.back(), "stopped");
+  EXPECT_TRUE(drained_ok) << drained.status();
 }
 
 }  // namespace
