@@ -37,10 +37,12 @@ clearflow_common_library(view PUBLIC_DEPS clearflow::math clearflow::mesh)
 # Ray queries (Intel Embree 3) and the occlusion figures computed with them.
 clearflow_common_library(visibility PUBLIC_DEPS clearflow::view clearflow::mesh clearflow::status
                          PRIVATE_DEPS embree OpenMP::OpenMP_CXX)
+# Multi-aspect glyphs (Paper B): relevance transfer functions, coherency, pruning, presets.
+clearflow_common_library(glyphs PUBLIC_DEPS clearflow::derived clearflow::field)
 
 # Everything in common/, for the server and tools.
 add_library(clearflow_common INTERFACE)
 target_link_libraries(clearflow_common INTERFACE clearflow::field clearflow::mesh clearflow::io
                       clearflow::derived clearflow::analytic clearflow::integrate
-                      clearflow::surface clearflow::view clearflow::visibility)
+                      clearflow::surface clearflow::view clearflow::visibility clearflow::glyphs)
 add_library(clearflow::common ALIAS clearflow_common)
