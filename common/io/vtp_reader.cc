@@ -90,8 +90,8 @@ absl::StatusOr<mesh::PolyData> ParseVtp(absl::string_view bytes, absl::string_vi
     if (!n.ok()) return n.status();
     counts[i] = *n;
   }
-  if (counts[1] != 0 || counts[3] != 0)
-    return FileError(path, piece.offset, "vertex and triangle-strip cells are not supported");
+  if (counts[3] != 0)
+    return FileError(path, piece.offset, "triangle-strip cells are not supported");
   mesh::PolyData poly;
   const int64_t npoints = counts[0];
   if (npoints > 0) {
@@ -106,6 +106,19 @@ absl::StatusOr<mesh::PolyData> ParseVtp(absl::string_view bytes, absl::string_vi
     for (int64_t i = 0; i < npoints; ++i)
       poly.points[size_t(i)] =
           math::Vec3f(xyz[size_t(3 * i)], xyz[size_t(3 * i + 1)], xyz[size_t(3 * i + 2)]);
+  }
+  if (counts[1] > 0) {
+    const XmlElement* verts = piece.Child("Verts");
+    if (!verts) return FileError(path, piece.offset, "<Piece> declares verts but has no <Verts>");
+    std::vector<int64_t> offsets;
+    if (absl::Status s = ReadCells(f, *verts, counts[1], npoints, offsets, poly.verts); !s.ok())
+      return s;
+    for (int64_t v = 0; v < counts[1]; ++v) {
+      if (offsets[size_t(v + 1)] - offsets[size_t(v)] != 1)
+        return FileError(path, verts->offset,
+                         absl::StrCat("vert ", v, " has ", offsets[size_t(v + 1)] - offsets[size_t(v)],
+                                      " points; only single-point vertex cells are supported"));
+    }
   }
   if (counts[2] > 0) {
     const XmlElement* lines = piece.Child("Lines");
@@ -130,7 +143,7 @@ absl::StatusOr<mesh::PolyData> ParseVtp(absl::string_view bytes, absl::string_vi
   if (absl::Status s = ReadArrays(f, piece.Child("PointData"), npoints, poly.point_data); !s.ok())
     return s;
   if (absl::Status s =
-          ReadArrays(f, piece.Child("CellData"), counts[2] + counts[4], poly.cell_data);
+          ReadArrays(f, piece.Child("CellData"), counts[1] + counts[2] + counts[4], poly.cell_data);
       !s.ok())
     return s;
   return poly;

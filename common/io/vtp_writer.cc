@@ -17,18 +17,19 @@ absl::string_view Bytes(const void* data, size_t n) {
 std::string VtpBytes(const mesh::PolyData& poly, const VtpWriteOptions& options) {
   VtkXmlArrayWriter writer(options);
   const int64_t npoints = poly.NumPoints();
-  size_t bytes = poly.points.size() * 12 + poly.line_connectivity.size() * 8 +
+  size_t bytes = poly.points.size() * 12 + poly.verts.size() * 16 + poly.line_connectivity.size() * 8 +
                  poly.line_offsets.size() * 8 + poly.triangles.size() * 32;
   for (const auto* list : {&poly.point_data, &poly.cell_data})
     for (const mesh::DataArray& a : *list) bytes += a.values.size() * 4;
   writer.Reserve(bytes);
   const int64_t nlines = poly.NumLines() > 0 ? poly.NumLines() : 0;
   const int64_t ntris = int64_t(poly.triangles.size());
+  const int64_t nverts = int64_t(poly.verts.size());
   std::string out =
       absl::StrCat("<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" ",
                    writer.FileAttributes(), ">\n  <PolyData>\n");
   absl::StrAppend(&out, "    <Piece NumberOfPoints=\"", npoints,
-                  "\" NumberOfVerts=\"0\" NumberOfLines=\"", nlines,
+                  "\" NumberOfVerts=\"", nverts, "\" NumberOfLines=\"", nlines,
                   "\" NumberOfStrips=\"0\" NumberOfPolys=\"", ntris, "\">\n");
   auto arrays = [&](const std::vector<mesh::DataArray>& list, absl::string_view tag) {
     absl::StrAppend(&out, "      <", tag, ">\n");
@@ -56,6 +57,11 @@ std::string VtpBytes(const mesh::PolyData& poly, const VtpWriteOptions& options)
                          Bytes(offsets.data(), offsets.size() * 8), "        "),
         "      </", tag, ">\n");
   };
+  if (nverts > 0) {
+    std::vector<int64_t> ends(static_cast<size_t>(nverts));
+    for (int64_t v = 0; v < nverts; ++v) ends[size_t(v)] = v + 1;
+    cells("Verts", poly.verts, ends);
+  }
   if (nlines > 0) {
     // VTK stores end offsets; PolyData keeps a leading 0.
     std::vector<int64_t> ends(poly.line_offsets.begin() + 1, poly.line_offsets.end());

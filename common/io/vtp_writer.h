@@ -12,9 +12,10 @@ namespace clearflow::io {
 
 using VtpWriteOptions = VtkXmlWriteOptions;
 
-// Points as Float32 x3, Lines and Polys as Int64 connectivity + offsets (VTK's end offsets),
-// point and cell data arrays as Float32 with their component counts. Cells are numbered lines
-// first, then triangles, as vtkPolyData numbers them (verts, lines, polys, strips).
+// Points as Float32 x3, Verts, Lines and Polys as Int64 connectivity + offsets (VTK's end
+// offsets), point and cell data arrays as Float32 with their component counts. Cells are
+// numbered verts, then lines, then triangles, as vtkPolyData numbers them (verts, lines,
+// polys, strips).
 std::string VtpBytes(const mesh::PolyData& poly, const VtpWriteOptions& options = {});
 absl::Status WriteVtp(const mesh::PolyData& poly, const std::string& path,
                       const VtpWriteOptions& options = {});

@@ -23,12 +23,15 @@ struct DataArray {
 
 struct PolyData {
   std::vector<math::Vec3f> points;
+  // Vertex cells, one point each (a glyph set: one vertex per glyph, which ParaView's Glyph
+  // filter and point rendering need to show anything).
+  std::vector<int64_t> verts;
   // Polylines, VTK style: line l uses connectivity[offsets[l] .. offsets[l + 1]).
   std::vector<int64_t> line_offsets{0};
   std::vector<int64_t> line_connectivity;
   std::vector<std::array<int64_t, 3>> triangles;
   std::vector<DataArray> point_data;  // one tuple per point
-  std::vector<DataArray> cell_data;   // one tuple per cell: lines first, then triangles
+  std::vector<DataArray> cell_data;   // one tuple per cell: verts, then lines, then triangles
 
   int64_t NumLines() const { return int64_t(line_offsets.size()) - 1; }
   int64_t NumPoints() const { return int64_t(points.size()); }
