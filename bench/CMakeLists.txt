@@ -37,3 +37,9 @@ find_package(nlohmann_json CONFIG REQUIRED)
 clearflow_add_bench(interactive_latency_bench SOURCES interactive_latency_bench.cc
                     LIBS clearflow::client clearflow::io CLI11::CLI11 nlohmann_json::nlohmann_json
                          absl::strings)
+
+# Multi-aspect glyph layout (Paper B), preset box, on the 128^3 ABC field and ../shared's box,
+# one thread, derived fields cached: the issue's "< 100 ms per update on one core".
+clearflow_add_bench(glyph_bench SOURCES glyph_bench.cc
+                    LIBS clearflow::glyphs clearflow::analytic clearflow::io OpenMP::OpenMP_CXX)
+target_compile_definitions(glyph_bench PRIVATE CLEARFLOW_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")

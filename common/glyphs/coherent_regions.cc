@@ -9,6 +9,7 @@ namespace {
 
 struct Offset {
   int32_t di, dj, dk;
+  int64_t linear;  // the node index difference, for seeds whose sphere stays inside the lattice
 };
 
 // Lattice offsets within `radius` lattice steps (world distance radius * the smallest spacing)
@@ -23,7 +24,7 @@ std::vector<Offset> OffsetsWithin(const SampleLattice& lattice, double radius) {
     for (int32_t dj = -rj; dj <= rj; ++dj)
       for (int32_t di = -ri; di <= ri; ++di)
         if ((di | dj | dk) != 0 && math::Vec3(di * h.x(), dj * h.y(), dk * h.z()).norm() <= reach)
-          offsets.push_back({di, dj, dk});
+          offsets.push_back({di, dj, dk, di + lattice.dims.x() * (dj + lattice.dims.y() * int64_t(dk))});
   return offsets;
 }
 
@@ -45,13 +46,26 @@ double TilingDistance2(const math::Index3& index, double r) {
   return d2;
 }
 
+// The regular grid: one region per sample.
+Partition GridPartition(int64_t n) {
+  Partition out;
+  out.region_of.resize(size_t(n));
+  out.regions.reserve(size_t(n));
+  for (int64_t s = 0; s < n; ++s) {
+    out.region_of[size_t(s)] = s;
+    out.regions.push_back({s, 0.0, 1.0, 1});
+  }
+  return out;
+}
+
 }  // namespace
 
 RegionTree BuildRegionTree(const SampleLattice& lattice, const RelevantSamples& samples,
-                           CoherencyMeasure measure, int max_radius) {
+                           CoherencyMeasure measure, int max_radius, double split_below) {
   const int64_t n = int64_t(samples.nodes.size());
   RegionTree tree;
-  tree.leaf_of.assign(n, -1);
+  tree.split_below = split_below;
+  tree.deepest_of.assign(n, -1);
   if (n == 0) return tree;
 
   double scale = 0;
@@ -89,12 +103,9 @@ RegionTree BuildRegionTree(const SampleLattice& lattice, const RelevantSamples& 
     g.coherency = acc.Value();
     tree.groups.push_back(g);
     tree.parent.push_back(parent);
-    if (parent >= 0) {
-      RegionTree::Group& p = tree.groups[parent];
-      if (p.first_child < 0) p.first_child = int64_t(tree.groups.size()) - 1;
-      ++p.children;
-    }
-    return int64_t(tree.groups.size()) - 1;
+    const int64_t id = int64_t(tree.groups.size()) - 1;
+    for (const int64_t s : members) tree.deepest_of[s] = id;
+    return id;
   };
 
   for (size_t level = 0; level <= radii.size(); ++level) {
@@ -102,38 +113,51 @@ RegionTree BuildRegionTree(const SampleLattice& lattice, const RelevantSamples& 
     std::vector<Pending> next;
     const std::vector<Offset> offsets = leaves ? std::vector<Offset>{} : OffsetsWithin(lattice, radii[level]);
     for (Pending& parent : current) {
+      // A group that meets split_below is a region for every cut the tree answers.
+      if (parent.group >= 0 && tree.groups[parent.group].coherency >= split_below) continue;
       if (leaves) {
-        for (const int64_t s : parent.members) tree.leaf_of[s] = add_group(parent.group, s, {s});
+        for (const int64_t s : parent.members) add_group(parent.group, s, {s});
         continue;
       }
       std::vector<int64_t>& order = parent.members;
       const double r = radii[level];
-      std::vector<double> tiling(order.size());
-      for (size_t m = 0; m < order.size(); ++m) tiling[m] = TilingDistance2(index[order[m]], r);
-      std::vector<size_t> rank(order.size());
-      std::iota(rank.begin(), rank.end(), 0);
-      std::sort(rank.begin(), rank.end(), [&](size_t a, size_t b) {
-        if (tiling[a] != tiling[b]) return tiling[a] < tiling[b];
-        const int64_t sa = order[a], sb = order[b];
-        if (samples.relevance[sa] != samples.relevance[sb]) return samples.relevance[sa] > samples.relevance[sb];
-        return sa < sb;
-      });
-      for (const size_t m : rank) {
-        const int64_t seed = order[m];
+      // Sort keys: the tiling distance (exact: a sum of squares of multiples of 1/2 when r is
+      // an integer, else rounded to 1/1024 of a step^2), then relevance (rounded to 2^-20),
+      // then the sample index.
+      std::vector<std::pair<uint64_t, int64_t>> keyed(order.size());
+      for (size_t m = 0; m < order.size(); ++m) {
+        const int64_t sample = order[m];
+        const uint64_t tiling = uint64_t(std::llround(TilingDistance2(index[sample], r) * 1024));
+        const uint64_t relevance = uint64_t(std::llround((1 - samples.relevance[sample]) * (1 << 20)));
+        keyed[m] = {(tiling << 21) | relevance, sample};
+      }
+      std::sort(keyed.begin(), keyed.end());
+      int32_t reach[3];
+      for (int a = 0; a < 3; ++a) {
+        reach[a] = int32_t(std::floor(r * lattice.spacing.minCoeff() * (1 + 1e-12) / lattice.spacing(a)));
+      }
+      for (const auto& [key, seed] : keyed) {
         if (owner[seed] != parent.group) continue;  // taken by an earlier sphere of this level
         std::vector<int64_t> members = {seed};
+        const math::Index3& c = index[seed];
+        const int64_t node = samples.nodes[seed];
+        const bool inside = c.x() >= reach[0] && c.y() >= reach[1] && c.z() >= reach[2] &&
+                            c.x() + reach[0] < lattice.dims.x() && c.y() + reach[1] < lattice.dims.y() &&
+                            c.z() + reach[2] < lattice.dims.z();
         for (const Offset& o : offsets) {
-          const math::Index3& c = index[seed];
-          const int64_t i = c.x() + o.di, j = c.y() + o.dj, k = c.z() + o.dk;
-          if (i < 0 || j < 0 || k < 0 || i >= lattice.dims.x() || j >= lattice.dims.y() ||
-              k >= lattice.dims.z()) {
-            continue;
+          int64_t at = node + o.linear;
+          if (!inside) {
+            const int64_t i = c.x() + o.di, j = c.y() + o.dj, k = c.z() + o.dk;
+            if (i < 0 || j < 0 || k < 0 || i >= lattice.dims.x() || j >= lattice.dims.y() ||
+                k >= lattice.dims.z()) {
+              continue;
+            }
+            at = lattice.Node(i, j, k);
           }
-          const int64_t t = sample_at[lattice.Node(i, j, k)];
+          const int64_t t = sample_at[at];
           if (t >= 0 && owner[t] == parent.group) members.push_back(t);
         }
         const int64_t id = add_group(parent.group, seed, members);
-        if (level == 0) ++tree.top_groups;
         for (const int64_t s : members) owner[s] = id;
         next.push_back({id, std::move(members)});
       }
@@ -145,16 +169,16 @@ RegionTree BuildRegionTree(const SampleLattice& lattice, const RelevantSamples& 
 
 Partition CutRegionTree(const RegionTree& tree, double threshold) {
   Partition out;
-  const int64_t n = int64_t(tree.leaf_of.size());
+  const int64_t n = int64_t(tree.deepest_of.size());
   out.region_of.assign(n, -1);
+  if (threshold >= 1) return GridPartition(n);
   std::vector<int64_t> region_of_group(tree.groups.size(), -1);
   for (int64_t s = 0; s < n; ++s) {
-    // The topmost group on the sample's path with coherency >= tau (tau = 1: the leaf).
-    int64_t chosen = tree.leaf_of[s];
-    if (threshold < 1) {
-      for (int64_t g = tree.parent[chosen]; g >= 0; g = tree.parent[g]) {
-        if (tree.groups[g].coherency >= threshold) chosen = g;
-      }
+    // The topmost group on the sample's path with coherency >= tau (a single sample's group,
+    // at the bottom, always meets it).
+    int64_t chosen = tree.deepest_of[s];
+    for (int64_t g = tree.parent[chosen]; g >= 0; g = tree.parent[g]) {
+      if (tree.groups[g].coherency >= threshold) chosen = g;
     }
     if (region_of_group[chosen] < 0) {
       const RegionTree::Group& g = tree.groups[chosen];
@@ -168,8 +192,10 @@ Partition CutRegionTree(const RegionTree& tree, double threshold) {
 
 Partition PruneIntoCoherentRegions(const SampleLattice& lattice, const RelevantSamples& samples,
                                    const PruningParams& params) {
-  return CutRegionTree(BuildRegionTree(lattice, samples, params.measure, params.max_radius),
-                       params.threshold);
+  if (params.threshold >= 1) return GridPartition(int64_t(samples.nodes.size()));
+  return CutRegionTree(
+      BuildRegionTree(lattice, samples, params.measure, params.max_radius, params.threshold),
+      params.threshold);
 }
 
 }  // namespace clearflow::glyphs

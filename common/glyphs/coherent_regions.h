@@ -56,23 +56,27 @@ struct PruningParams {
   int max_radius = 8;      // radius of the top level's spheres, in lattice steps, >= 1
 };
 
-// The tau-independent hierarchy of spherical groups, with every group's coherency.
+// The tau-independent hierarchy of spherical groups, with every group's coherency. It may be
+// built only down to the groups a cut can reach: a group whose coherency is >= `split_below`
+// is not split, so the tree answers every cut with tau <= split_below exactly as the whole
+// hierarchy would (the cut never descends below a group that meets tau), at a fraction of the
+// cost when regions are large.
 struct RegionTree {
   struct Group {
     int64_t seed = 0;       // a sample index: the sphere's centre
     double radius = 0;      // world distance from the seed to its farthest sample
     double coherency = 1;   // of the group's samples
     int64_t samples = 0;
-    int64_t first_child = -1, children = 0;  // indices into groups
   };
-  std::vector<Group> groups;    // level 0 first; children of one group are contiguous
-  int64_t top_groups = 0;       // groups[0, top_groups) are level 0
-  std::vector<int64_t> leaf_of;  // per sample: its leaf group (a group of one sample)
-  std::vector<int64_t> parent;   // per group, -1 for level 0
+  std::vector<Group> groups;
+  std::vector<int64_t> parent;      // per group, -1 for level 0
+  std::vector<int64_t> deepest_of;  // per sample: the deepest group holding it
+  double split_below = 1;           // cuts with tau <= this are exact
 };
 
+// split_below in [0, 1]: 1 builds the whole hierarchy down to single samples.
 RegionTree BuildRegionTree(const SampleLattice& lattice, const RelevantSamples& samples,
-                           CoherencyMeasure measure, int max_radius);
+                           CoherencyMeasure measure, int max_radius, double split_below = 1);
 
 struct Region {
   int64_t seed = 0;        // a sample index: the sphere's centre
@@ -86,7 +90,8 @@ struct Partition {
   std::vector<int64_t> region_of;  // per sample
 };
 
-// The regions for `threshold` in [0, 1] (checked by the caller, which names the field).
+// The regions for `threshold` in [0, tree.split_below] (the caller checks [0, 1] and names the
+// field); threshold 1 gives one region per sample whatever the tree.
 Partition CutRegionTree(const RegionTree& tree, double threshold);
 
 // BuildRegionTree + CutRegionTree; max_radius >= 1.

@@ -43,6 +43,11 @@ absl::StatusOr<GlyphAttribute> GlyphAttributeFromName(absl::string_view name,
       field, ": unknown glyph attribute '", name, "'; one of velocity, vorticity, strain"));
 }
 
+int DefaultStride(const math::Index3& dims) {
+  const int64_t longest = dims.maxCoeff();
+  return int(std::max<int64_t>(1, (longest + 31) / 32));
+}
+
 absl::Status ValidateGlyphLayoutParams(const GlyphLayoutParams& params) {
   if (!(params.threshold >= 0 && params.threshold <= 1)) {
     return absl::InvalidArgumentError(

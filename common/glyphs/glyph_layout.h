@@ -32,6 +32,11 @@ struct AttributeLayout {
   CoherencyMeasure measure = CoherencyMeasure::kBoth;
 };
 
+// The sampling a glyph view gets unless asked otherwise: every stride-th point so that the
+// longest axis has at most 32 samples (32^3 glyphs is already the cluttered regular grid of
+// the thesis' Fig. 4.4a; more would be slower and no clearer).
+int DefaultStride(const math::Index3& dims);
+
 struct GlyphLayoutParams {
   std::vector<AttributeLayout> attributes;  // at most one per GlyphAttribute
   double threshold = 0.9;                   // tau in [0, 1]
