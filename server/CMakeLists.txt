@@ -22,6 +22,7 @@ add_library(clearflow_server_core STATIC
   service/proto_convert.cc
   service/render_handler.cc
   service/scene_builder.cc
+  service/glyph_scene.cc
   service/serve.cc
   service/session_handlers.cc
   service/visibility_handler.cc

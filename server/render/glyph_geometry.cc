@@ -274,4 +274,22 @@ void AppendRibbon(const std::vector<Vec3f>& line, const std::vector<Vec3f>& norm
   }
 }
 
+mesh::PolyData GlyphSetTriangles(const GlyphSet& set) {
+  const GlyphMesh unit = BuildGlyphMesh(set.kind, set.instances.size() >= kLowDetailInstances);
+  mesh::PolyData poly;
+  poly.points.reserve(unit.vertices.size() * set.instances.size());
+  poly.triangles.reserve(unit.indices.size() / 3 * set.instances.size());
+  for (const GlyphInstance& g : set.instances) {
+    const Eigen::Matrix3f m = g.rotation.toRotationMatrix() * g.scale.asDiagonal();
+    const int64_t base = int64_t(poly.points.size());
+    for (const GlyphVertex& v : unit.vertices) {
+      poly.points.push_back(m * Vec3f(v.pos[0], v.pos[1], v.pos[2]) + g.position);
+    }
+    for (size_t i = 0; i + 2 < unit.indices.size(); i += 3) {
+      poly.triangles.push_back({base + unit.indices[i], base + unit.indices[i + 1], base + unit.indices[i + 2]});
+    }
+  }
+  return poly;
+}
+
 }  // namespace clearflow::render

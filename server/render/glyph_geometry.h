@@ -7,6 +7,7 @@
 
 #include "Eigen/Core"
 #include "common/math/tube_mesh.h"
+#include "common/mesh/poly_data.h"
 #include "server/render/scene.h"
 
 namespace clearflow::render {
@@ -41,6 +42,11 @@ inline constexpr float kArrowShaftRadius = 0.06f, kArrowHeadRadius = 0.16f, kArr
 inline constexpr int kImpostorUnit = 8;
 inline constexpr int kNumGlyphUnits = 9;
 GlyphMesh BuildGlyphMesh(GlyphKind kind, bool low_detail);
+
+// The world-space triangles of every instance of `set`, as the renderer places the unit shape
+// (rotation * diag(scale) * local + position; low detail past kLowDetailInstances, as drawn):
+// what ray queries (the visibility figures) see of a glyph set.
+mesh::PolyData GlyphSetTriangles(const GlyphSet& set);
 
 // Arrow impostors (RenderSettings::glyph_impostors): per instance one quad facing the camera and,
 // per pixel, an exact ray cast against the round shaft, cone and caps, depth written per pixel
