@@ -18,7 +18,8 @@ target_link_libraries(clearflow_live_view PUBLIC absl::status absl::statusor
 add_executable(clearflow cpp/main.cc cpp/cli/cli_context.cc cpp/cli/dataset_verbs.cc
                cpp/cli/integral_verbs.cc cpp/cli/session_verbs.cc
                cpp/cli/interactive_verbs.cc cpp/cli/family_verbs.cc
-               cpp/cli/operation_verbs.cc cpp/cli/visibility_verbs.cc)
+               cpp/cli/operation_verbs.cc cpp/cli/visibility_verbs.cc
+               cpp/cli/glyph_verbs.cc)
 target_link_libraries(clearflow PRIVATE clearflow::client clearflow::live_view CLI11::CLI11 nlohmann_json::nlohmann_json
                       absl::strings
                       clearflow::warnings)

@@ -1,7 +1,8 @@
 # clearflow::proto: C++ messages and gRPC stubs generated from proto/clearflow/v1/*.proto.
 # The Python client generates its stubs from the same files (client/python).
 set(clearflow_protos ${CMAKE_CURRENT_SOURCE_DIR}/clearflow/v1/clearflow_service.proto
-                     ${CMAKE_CURRENT_SOURCE_DIR}/clearflow/v1/visibility.proto)
+                     ${CMAKE_CURRENT_SOURCE_DIR}/clearflow/v1/visibility.proto
+                     ${CMAKE_CURRENT_SOURCE_DIR}/clearflow/v1/glyphs.proto)
 set(clearflow_proto_out ${CMAKE_CURRENT_BINARY_DIR}/gen)
 file(MAKE_DIRECTORY ${clearflow_proto_out})
 set(generated)

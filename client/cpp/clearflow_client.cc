@@ -238,6 +238,12 @@ absl::StatusOr<v1::ComputeVisibilityResponse> ClearFlowClient::ComputeVisibility
       &v1::ClearFlowService::Stub::ComputeVisibility, request);
 }
 
+absl::StatusOr<v1::ComputeGlyphsResponse> ClearFlowClient::ComputeGlyphs(
+    const v1::ComputeGlyphsRequest& request) {
+  return Unary<v1::ComputeGlyphsRequest, v1::ComputeGlyphsResponse>(
+      &v1::ClearFlowService::Stub::ComputeGlyphs, request);
+}
+
 std::unique_ptr<InteractStream> ClearFlowClient::Interact() {
   auto context = NewContext();
   auto stream = stub_->Interact(context.get());

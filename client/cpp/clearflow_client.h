@@ -84,6 +84,8 @@ class ClearFlowClient {
   // Occlusion figures of session objects (visibility.proto).
   absl::StatusOr<v1::ComputeVisibilityResponse> ComputeVisibility(
       const v1::ComputeVisibilityRequest& request);
+  // Multi-aspect glyphs (glyphs.proto).
+  absl::StatusOr<v1::ComputeGlyphsResponse> ComputeGlyphs(const v1::ComputeGlyphsRequest& request);
   // Opens the interactive stream (the deadline applies to the whole stream).
   std::unique_ptr<InteractStream> Interact();
   // Uploads .vtp bytes into a session as an object.

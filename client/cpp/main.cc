@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   AddInteractiveVerbs(app, context, verbs);
   AddOperationVerbs(app, context, verbs);
   AddVisibilityVerbs(app, context, verbs);
+  AddGlyphVerbs(app, context, verbs);
   CLI11_PARSE(app, argc, argv);
   for (const Verb& verb : verbs)
     if (verb.command->parsed()) return verb.run();

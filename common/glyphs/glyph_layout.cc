@@ -139,27 +139,40 @@ absl::StatusOr<GlyphLayout> ComputeGlyphLayout(const derived::DerivedFields& fie
     PruningParams pruning{params.threshold, spec.measure, params.max_radius};
     const Partition partition = PruneIntoCoherentRegions(lattice, relevant, pruning);
 
-    // One glyph per region: its mean value, mean detector and mean relevance.
+    // One glyph per region: its mean value, mean detector and mean relevance, at the centroid
+    // of its samples (a region that lost part of its sphere to earlier ones is centred on what
+    // it holds, so glyphs overlap less).
     const size_t first = layout.glyphs.size();
     layout.glyphs.resize(first + partition.regions.size());
     std::vector<double> sum_value(partition.regions.size() * components, 0.0);
     std::vector<double> sum_detector(partition.regions.size(), 0.0);
+    std::vector<math::Vec3> sum_position(partition.regions.size(), math::Vec3::Zero());
+    auto position_of = [&](size_t s) {
+      const int64_t node = relevant.nodes[s];
+      const int64_t i = node % lattice.dims.x(), j = (node / lattice.dims.x()) % lattice.dims.y(),
+                    k = node / (lattice.dims.x() * lattice.dims.y());
+      return grid.Point(i * params.stride, j * params.stride, k * params.stride);
+    };
     for (size_t s = 0; s < partition.region_of.size(); ++s) {
       const int64_t r = partition.region_of[s];
       const float* v = (*values)->Tuple(grid_point[s]);
       for (int c = 0; c < components; ++c) sum_value[r * components + c] += v[c];
       sum_detector[r] += detector_value[s];
+      sum_position[r] += position_of(s);
       layout.glyphs[first + r].relevance += relevant.relevance[s];
+    }
+    std::vector<double> extent(partition.regions.size(), 0.0);  // farthest sample from the centroid
+    for (size_t s = 0; s < partition.region_of.size(); ++s) {
+      const int64_t r = partition.region_of[s];
+      const math::Vec3 centroid = sum_position[r] / double(partition.regions[r].samples);
+      extent[r] = std::max(extent[r], (position_of(s) - centroid).norm());
     }
     for (size_t r = 0; r < partition.regions.size(); ++r) {
       const Region& region = partition.regions[r];
       Glyph& g = layout.glyphs[first + r];
       g.attribute = spec.attribute;
-      const int64_t node = relevant.nodes[region.seed];
-      const int64_t i = node % lattice.dims.x(), j = (node / lattice.dims.x()) % lattice.dims.y(),
-                    k = node / (lattice.dims.x() * lattice.dims.y());
-      g.position = grid.Point(i * params.stride, j * params.stride, k * params.stride);
       const double count = double(region.samples);
+      g.position = sum_position[r] / count;
       double norm2 = 0;
       for (int c = 0; c < components; ++c) {
         const double mean = sum_value[r * components + c] / count;
@@ -167,7 +180,7 @@ absl::StatusOr<GlyphLayout> ComputeGlyphLayout(const derived::DerivedFields& fie
         norm2 += mean * mean;
       }
       g.magnitude = std::sqrt(norm2);
-      g.radius = region.radius + half_step;
+      g.radius = extent[r] + half_step;
       g.opacity = spec.relevance(sum_detector[r] / count);
       g.relevance /= count;
       g.coherency = region.coherency;

@@ -46,10 +46,10 @@ struct GlyphLayoutParams {
 
 struct Glyph {
   GlyphAttribute attribute = GlyphAttribute::kVelocity;
-  math::Vec3 position = math::Vec3::Zero();  // the region's centre (its seed sample)
+  math::Vec3 position = math::Vec3::Zero();  // the centroid of the region's samples
   std::array<float, 9> value{};              // the region's mean: 3 components, or 9 (strain)
   double magnitude = 0;   // |mean| (L2), Frobenius norm for the strain rate
-  double radius = 0;      // world: the region's radius plus half a sample step
+  double radius = 0;      // world: farthest sample from the centroid, plus half a sample step
   double opacity = 0;     // the transfer function at the region's mean detector value
   double relevance = 0;   // mean relevance of the region's samples
   double coherency = 1;   // of the region's samples, by the attribute's measure

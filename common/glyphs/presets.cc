@@ -49,34 +49,38 @@ absl::StatusOr<std::vector<AttributeLayout>> PresetLayout(absl::string_view pres
                                                           int stride) {
   stride = std::max(stride, 1);
   const Detector speed{"velocity_magnitude"}, q{"q"}, lambda2{"lambda2"};
-  auto a_of = [&](const Detector& d) -> absl::StatusOr<double> {
+  struct Ramp {
+    double a, b;  // irrelevant below a, opaque from b
+  };
+  auto ramp_of = [&](const Detector& d) -> absl::StatusOr<Ramp> {
     auto p = Percentile99(d, fields, stride);
     if (!p.ok()) return p.status();
-    return Positive(0.05 * *p);
+    const double a = Positive(0.05 * *p);
+    return Ramp{a, std::max(0.25 * *p, 2 * a)};
   };
-  auto a_q = a_of(q);
-  if (!a_q.ok()) return a_q.status();
+  auto r_q = ramp_of(q);
+  if (!r_q.ok()) return r_q.status();
   std::vector<absl::StatusOr<AttributeLayout>> made;
   if (preset == "box") {
     auto u = Percentile99(speed, fields, stride);
     if (!u.ok()) return u.status();
     const double top = Positive(*u);
     made.push_back(Make(GlyphAttribute::kVelocity, speed, {{0.5 * top, 0}, {0.8 * top, 1}}));
-    made.push_back(Make(GlyphAttribute::kVorticity, q, {{0, 0}, {*a_q, 1}}));
-    made.push_back(Make(GlyphAttribute::kStrain, q, {{-*a_q, 1}, {0, 0}}));
+    made.push_back(Make(GlyphAttribute::kVorticity, q, {{r_q->a, 0}, {r_q->b, 1}}));
+    made.push_back(Make(GlyphAttribute::kStrain, q, {{-r_q->b, 1}, {-r_q->a, 0}}));
   } else if (preset == "manifold") {
     if (!main_flow.allFinite() || main_flow.norm() == 0) {
       return absl::InvalidArgumentError(
           "main_flow: the manifold preset needs a finite, non-zero main-flow direction");
     }
     const Detector against{std::string(kVelocityAlong), main_flow};
-    auto a_u = a_of(against);
-    if (!a_u.ok()) return a_u.status();
-    auto a_l2 = a_of(lambda2);
-    if (!a_l2.ok()) return a_l2.status();
-    made.push_back(Make(GlyphAttribute::kVelocity, against, {{-*a_u, 1}, {0, 0}}));
-    made.push_back(Make(GlyphAttribute::kVorticity, lambda2, {{-*a_l2, 1}, {0, 0}}));
-    made.push_back(Make(GlyphAttribute::kStrain, q, {{-*a_q, 1}, {0, 0}}));
+    auto r_u = ramp_of(against);
+    if (!r_u.ok()) return r_u.status();
+    auto r_l2 = ramp_of(lambda2);
+    if (!r_l2.ok()) return r_l2.status();
+    made.push_back(Make(GlyphAttribute::kVelocity, against, {{-r_u->b, 1}, {-r_u->a, 0}}));
+    made.push_back(Make(GlyphAttribute::kVorticity, lambda2, {{-r_l2->b, 1}, {-r_l2->a, 0}}));
+    made.push_back(Make(GlyphAttribute::kStrain, q, {{-r_q->b, 1}, {-r_q->a, 0}}));
   } else {
     return absl::InvalidArgumentError(
         absl::StrCat("preset: unknown preset '", preset, "'; one of box, manifold"));

@@ -92,6 +92,9 @@ class ClearFlowServiceImpl final
   grpc::Status ComputeVisibility(grpc::ServerContext* context,
                                  const v1::ComputeVisibilityRequest* request,
                                  v1::ComputeVisibilityResponse* response) override;
+  // glyph_handler.cc: multi-aspect glyphs (common/glyphs).
+  grpc::Status ComputeGlyphs(grpc::ServerContext* context, const v1::ComputeGlyphsRequest* request,
+                             v1::ComputeGlyphsResponse* response) override;
   // operation_handlers.cc. Served on gRPC's threads, not the pool: a watcher must not wait
   // behind the job it watches.
   grpc::Status WatchOperation(grpc::ServerContext* context,
@@ -158,6 +161,8 @@ class ClearFlowServiceImpl final
                             Call* call = nullptr);
   absl::Status HandleVisibility(const v1::ComputeVisibilityRequest& request,
                                 v1::ComputeVisibilityResponse& response, Call* call = nullptr);
+  absl::Status HandleGlyphs(const v1::ComputeGlyphsRequest& request, v1::ComputeGlyphsResponse& response,
+                            Call* call = nullptr);
   // family_handlers.cc; `control` may be null.
   absl::Status HandlePathlines(const v1::ComputePathlinesRequest& request,
                                v1::ComputeStreamlinesResponse& response,

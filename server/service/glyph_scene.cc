@@ -66,8 +66,14 @@ void AddGlyphSets(const std::vector<glyphs::Glyph>& glyphs, absl::string_view na
       set.scalars.push_back(float(g.magnitude));
     }
     if (set.instances.empty()) continue;
+    // Colour range 0 .. the 95th percentile of the magnitudes: near-wall extremes would otherwise
+    // leave every other glyph at the pale end of the scale.
+    std::vector<float> sorted = set.scalars;
+    const size_t at = std::min(sorted.size() - 1, size_t(0.95 * double(sorted.size())));
+    std::nth_element(sorted.begin(), sorted.begin() + at, sorted.end());
+    const float top = sorted[at] > 0 ? sorted[at] : largest;
     set.range_min = 0;
-    set.range_max = largest > 0 ? largest : 1;
+    set.range_max = top > 0 ? top : 1;
     set.opacity = std::clamp(style.opacity, 0.0f, 1.0f);
     set.color_map = render::DefaultColorMap(set.kind);
     if (style.legend) {

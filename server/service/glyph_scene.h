@@ -1,7 +1,7 @@
 // How a glyph set object (kind "glyphs", see common/glyphs/glyph_poly_data.h) is drawn: one
 // render::GlyphSet per attribute with its own glyph kind and ColorBrewer scale (thesis ch. 4
 // sec. 1: velocity arrows in blues, vorticity glyphs in reds, strain ellipsoids in greens),
-// coloured by magnitude from 0 to the set's largest, each glyph as large as its region and as
+// coloured by magnitude from 0 to the 95th percentile of the set's, each glyph as large as its region and as
 // opaque as its relevance (order-independent transparency below 1), and a legend per attribute.
 //   arrow       spans its region: length 1.8 radius through the centre, along the mean velocity
 //   vorticity   ring of diameter 1.6 radius in the plane normal to the mean vorticity

@@ -7,7 +7,9 @@
 #include "common/math/curve_frames.h"
 #include "common/status/status_macros.h"
 #include "common/view/line_widths.h"
+#include "common/glyphs/glyph_poly_data.h"
 #include "server/render/renderer.h"
+#include "server/service/glyph_scene.h"
 
 namespace clearflow::server {
 namespace {
@@ -136,6 +138,12 @@ absl::StatusOr<render::Scene> BuildScene(SessionStore& sessions, const std::stri
       if (item.legend()) scene.legends.push_back({item.color_by(), map, false, smin, smax});
     }
     const auto& g = object.geometry;
+    if (object.kind == "glyphs") {
+      // Glyphs draw with their own kinds, scales and per-attribute colour maps (glyph_scene.h).
+      ASSIGN_OR_RETURN(const std::vector<glyphs::Glyph> glyph_list, glyphs::GlyphsFromPolyData(g));
+      AddGlyphSets(glyph_list, object.name, {float(opacity), item.legend(), false}, scene);
+      continue;
+    }
     if (!g.triangles.empty()) {
       render::TriangleMesh mesh;
       mesh.name = object.name;

@@ -27,7 +27,7 @@ absl::StatusOr<v1::RenderItem> ParseRenderItem(const std::string& spec, bool leg
   if (parts.size() > 4)
     return absl::InvalidArgumentError(
         absl::StrCat("--item '", spec, "': expected OBJECT[:COLOR_BY[:COLOR_MAP[:OPACITY]]]"));
-  item.set_legend(legend && !item.color_by().empty());
+  item.set_legend(legend);  // the server draws a legend per coloured item and per glyph attribute
   return item;
 }
 
