@@ -29,11 +29,13 @@ target_link_libraries(clearflow PRIVATE clearflow::client clearflow::live_view C
 find_program(CLEARFLOW_GRPC_PYTHON_PLUGIN grpc_python_plugin REQUIRED)
 set(py_out ${PROJECT_BINARY_DIR}/python)
 set(py_proto ${PROJECT_SOURCE_DIR}/proto/clearflow/v1/clearflow_service.proto
-             ${PROJECT_SOURCE_DIR}/proto/clearflow/v1/visibility.proto)
+             ${PROJECT_SOURCE_DIR}/proto/clearflow/v1/visibility.proto
+             ${PROJECT_SOURCE_DIR}/proto/clearflow/v1/glyphs.proto)
 file(GLOB py_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/clearflow/*.py)
 set(py_generated ${py_out}/clearflow/v1/clearflow_service_pb2.py
                  ${py_out}/clearflow/v1/clearflow_service_pb2_grpc.py
-                 ${py_out}/clearflow/v1/visibility_pb2.py)
+                 ${py_out}/clearflow/v1/visibility_pb2.py
+                 ${py_out}/clearflow/v1/glyphs_pb2.py)
 add_custom_command(
   OUTPUT ${py_generated} ${py_out}/clearflow/v1/__init__.py
   COMMAND ${CMAKE_COMMAND} -E make_directory ${py_out}/clearflow/v1
@@ -42,7 +44,7 @@ add_custom_command(
           --plugin=protoc-gen-grpc_python=${CLEARFLOW_GRPC_PYTHON_PLUGIN} ${py_proto}
   COMMAND ${CMAKE_COMMAND} -E touch ${py_out}/clearflow/v1/__init__.py
   DEPENDS ${py_proto}
-  COMMENT "protoc (python) clearflow_service.proto visibility.proto")
+  COMMENT "protoc (python) clearflow_service.proto visibility.proto glyphs.proto")
 add_custom_command(
   OUTPUT ${py_out}/clearflow/.copied
   COMMAND ${CMAKE_COMMAND} -E copy ${py_sources} ${py_out}/clearflow/

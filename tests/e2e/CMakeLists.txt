@@ -40,6 +40,11 @@ add_test(NAME python_visibility_e2e
                  ${PROJECT_BINARY_DIR})
 set_tests_properties(python_visibility_e2e PROPERTIES LABELS e2e TIMEOUT 300 SKIP_RETURN_CODE 77)
 
+add_test(NAME python_glyphs_e2e
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_glyphs_test.py
+                 ${PROJECT_BINARY_DIR})
+set_tests_properties(python_glyphs_e2e PROPERTIES LABELS e2e TIMEOUT 300 SKIP_RETURN_CODE 77)
+
 add_test(NAME python_family_e2e
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_family_test.py
                  ${PROJECT_BINARY_DIR})

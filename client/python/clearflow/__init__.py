@@ -22,6 +22,7 @@ Every error is a clearflow.ClearFlowError with .code (grpc.StatusCode) and .mess
 from clearflow.errors import ClearFlowError
 from clearflow.client import (ArrayInfo, Client, Dataset, DatasetSummary, Stats)
 from clearflow.families import FamilyMember, FamilyResult, TimeRange
+from clearflow.glyphs import AttributeGlyphs, GlyphsResult, TransferFunction
 from clearflow.interact import Frame, Live, View
 from clearflow.render import COLOR_MAPS, Camera, RenderItem
 from clearflow.results import (ObjectInfo, Pick, RenderResult, SessionInfo, StreamlinesResult,
@@ -34,4 +35,5 @@ __all__ = ["ArrayInfo", "COLOR_MAPS", "Camera", "ClearFlowError", "Client", "Dat
            "DatasetSummary", "Frame", "ObjectInfo", "Pick", "RenderItem", "RenderResult", "Session",
            "SessionInfo", "Stats", "StreamSurfaceResult", "StreamlinesResult", "View",
            "FamilyMember", "FamilyResult", "Live", "TimeRange", "Progress", "ItemVisibility",
-           "ViewVisibility", "VisibilityResult"]
+           "ViewVisibility", "VisibilityResult", "AttributeGlyphs", "GlyphsResult",
+           "TransferFunction"]

@@ -8,6 +8,7 @@ from typing import Iterable, List, Optional, Sequence
 
 import grpc
 
+from clearflow import glyphs as glyph_args
 from clearflow import interact, params, progress
 from clearflow import render as render_args
 from clearflow.errors import ClearFlowError, from_rpc_error
@@ -286,6 +287,30 @@ class Client(FamilyCalls):
             num_vertices=r.num_vertices, num_triangles=r.num_triangles,
             min_angle_degrees=r.min_angle_degrees, max_edge_ratio=r.max_edge_ratio,
             area=r.area, vtp=r.vtp, object=r.object, compute_seconds=r.compute_seconds)
+
+    def glyphs(self, dataset: str, preset: Optional[str] = None, threshold: Optional[float] = None,
+               attributes: Sequence[str] = (), relevance=None, coherency: str = "both",
+               main_flow=None, stride: int = 0, max_radius: int = 0, time_step: int = 0,
+               clutter: bool = False, session=None, omit_geometry: bool = False):
+        """ComputeGlyphs: multi-aspect glyphs (velocity arrows, vorticity glyphs, strain
+        ellipsoids) where a relevance transfer function says, pruned into coherent regions.
+
+        preset: "box" or "manifold" (main_flow: its direction, default +x); attributes: the ones
+            shown (default: the preset's three); relevance: {attribute: (detector,
+            TransferFunction)} over a detector (q, lambda2, shear, velocity_magnitude, ...,
+            a dataset scalar, velocity_along); threshold: tau in [0, 1] (None = 0.9, 1 = the
+            regular grid); stride: every N-th grid point (0 = longest axis / 32); clutter: also
+            the ray-query clutter figures of the grid, relevance and pruned stages.
+
+        Returns a GlyphsResult (to_dict() has the keys of `clearflow --json glyphs`).
+        INVALID_ARGUMENT names the field (threshold, attributes[i].relevance.points[k], ...).
+        """
+        r = self._call("ComputeGlyphs", glyph_args.request(
+            dataset, session=session, preset=preset, main_flow=main_flow, attributes=attributes,
+            relevance=relevance, coherency=coherency, threshold=threshold, stride=stride,
+            max_radius=max_radius, time_step=time_step, clutter=clutter,
+            omit_geometry=omit_geometry))
+        return glyph_args.result(r)
 
     # --- sessions and rendering ---------------------------------------------------------
 

@@ -104,6 +104,13 @@ class Session:
             line_width=line_width, depth_complexity_image=depth_complexity_image))
         return visibility.result(r)
 
+    def glyphs(self, dataset: str, **kwargs):
+        """ComputeGlyphs into this session (object kind "glyphs", drawn by render()); the
+        arguments of Client.glyphs. The geometry stays on the server unless
+        omit_geometry=False is passed."""
+        kwargs.setdefault("omit_geometry", True)
+        return self._client.glyphs(dataset, session=self, **kwargs)
+
     def import_object(self, vtp, dataset: str = "") -> ObjectInfo:
         """ImportObject: uploads a .vtp (bytes, or a path to read) as an object of kind
         "imported"; dataset is free text recorded with it (e.g. the source file).
