@@ -5,8 +5,8 @@ find_package(nlohmann_json CONFIG REQUIRED)
 add_library(clearflow_client STATIC cpp/clearflow_client.cc cpp/family_client.cc)
 add_library(clearflow::client ALIAS clearflow_client)
 target_include_directories(clearflow_client PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(clearflow_client PUBLIC clearflow::proto absl::status absl::statusor
-                      PRIVATE clearflow::warnings)
+target_link_libraries(clearflow_client PUBLIC clearflow::proto clearflow::status absl::status
+                      absl::statusor PRIVATE clearflow::warnings)
 
 # The CLI's browser live view of the interactive stream (Boost.Asio sockets).
 add_library(clearflow_live_view STATIC cpp/live_view.cc)
@@ -18,7 +18,8 @@ target_link_libraries(clearflow_live_view PUBLIC absl::status absl::statusor
 add_executable(clearflow cpp/main.cc cpp/cli/cli_context.cc cpp/cli/dataset_verbs.cc
                cpp/cli/integral_verbs.cc cpp/cli/session_verbs.cc
                cpp/cli/interactive_verbs.cc cpp/cli/family_verbs.cc
-               cpp/cli/operation_verbs.cc cpp/cli/visibility_verbs.cc)
+               cpp/cli/operation_verbs.cc cpp/cli/visibility_verbs.cc
+               cpp/cli/api_names.cc)
 target_link_libraries(clearflow PRIVATE clearflow::client clearflow::live_view CLI11::CLI11 nlohmann_json::nlohmann_json
                       absl::strings
                       clearflow::warnings)
@@ -27,21 +28,25 @@ target_link_libraries(clearflow PRIVATE clearflow::client clearflow::live_view C
 # to a copy of the hand-written package, so `PYTHONPATH=build/python /usr/bin/python3` works.
 find_program(CLEARFLOW_GRPC_PYTHON_PLUGIN grpc_python_plugin REQUIRED)
 set(py_out ${PROJECT_BINARY_DIR}/python)
-set(py_proto ${PROJECT_SOURCE_DIR}/proto/clearflow/v1/clearflow_service.proto
-             ${PROJECT_SOURCE_DIR}/proto/clearflow/v1/visibility.proto)
+set(py_proto)
+set(py_generated ${py_out}/clearflow/v1/clearflow_service_pb2_grpc.py)
+foreach(name ${clearflow_proto_names})
+  list(APPEND py_proto ${PROJECT_SOURCE_DIR}/proto/${name})
+  string(REGEX REPLACE "\\.proto$" "_pb2.py" generated ${name})
+  list(APPEND py_generated ${py_out}/${generated})
+endforeach()
 file(GLOB py_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/clearflow/*.py)
-set(py_generated ${py_out}/clearflow/v1/clearflow_service_pb2.py
-                 ${py_out}/clearflow/v1/clearflow_service_pb2_grpc.py
-                 ${py_out}/clearflow/v1/visibility_pb2.py)
+# google/rpc/ gets no __init__.py: `google` stays a namespace package, so google.protobuf from
+# Debian's python3-protobuf and our google.rpc import side by side.
 add_custom_command(
   OUTPUT ${py_generated} ${py_out}/clearflow/v1/__init__.py
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${py_out}/clearflow/v1
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${py_out}/clearflow/v1 ${py_out}/google/rpc
   COMMAND protobuf::protoc -I ${PROJECT_SOURCE_DIR}/proto --python_out=${py_out}
           --grpc_python_out=${py_out}
           --plugin=protoc-gen-grpc_python=${CLEARFLOW_GRPC_PYTHON_PLUGIN} ${py_proto}
   COMMAND ${CMAKE_COMMAND} -E touch ${py_out}/clearflow/v1/__init__.py
   DEPENDS ${py_proto}
-  COMMENT "protoc (python) clearflow_service.proto visibility.proto")
+  COMMENT "protoc (python) proto/clearflow/v1/*.proto proto/google/rpc/*.proto")
 add_custom_command(
   OUTPUT ${py_out}/clearflow/.copied
   COMMAND ${CMAKE_COMMAND} -E copy ${py_sources} ${py_out}/clearflow/

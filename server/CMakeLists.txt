@@ -12,6 +12,7 @@ add_library(clearflow_server_core STATIC
   dataset/dataset_registry.cc
   log/log.cc
   service/clearflow_service.cc
+  service/enum_convert.cc
   service/family_handlers.cc
   service/field_export.cc
   service/import_handler.cc
@@ -19,11 +20,13 @@ add_library(clearflow_server_core STATIC
   service/interact_handler.cc
   service/operation_handlers.cc
   service/operation_registry.cc
+  service/page_token.cc
   service/proto_convert.cc
   service/render_handler.cc
   service/scene_builder.cc
   service/serve.cc
   service/session_handlers.cc
+  service/status_convert.cc
   service/visibility_handler.cc
   session/session_store.cc
   service/worker_pool.cc)

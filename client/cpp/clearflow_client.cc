@@ -7,8 +7,15 @@
 #include <random>
 #include <thread>
 
+#include "common/status/field_violation.h"
+#include "google/rpc/error_details.pb.h"
+#include "google/rpc/status.pb.h"
+
 namespace clearflow::client {
 namespace {
+
+// The server's largest page (ListDatasetsRequest.page_size).
+constexpr int32_t kLargestPage = 1000;
 
 std::string NewRequestId() {
   static std::mutex mutex;
@@ -88,7 +95,22 @@ class ProgressFollower {
 
 absl::Status FromGrpcStatus(const grpc::Status& status) {
   if (status.ok()) return absl::OkStatus();
-  return absl::Status(static_cast<absl::StatusCode>(status.error_code()), status.error_message());
+  absl::Status out(static_cast<absl::StatusCode>(status.error_code()), status.error_message());
+  google::rpc::Status details;
+  if (status.error_details().empty() || !details.ParseFromString(status.error_details()))
+    return out;
+  for (const google::protobuf::Any& any : details.details()) {
+    google::rpc::BadRequest bad_request;
+    google::rpc::QuotaFailure quota_failure;
+    if (any.UnpackTo(&bad_request)) {
+      for (const auto& v : bad_request.field_violations())
+        status::AddFieldViolation(out, {v.field(), v.description()});
+    } else if (any.UnpackTo(&quota_failure)) {
+      for (const auto& v : quota_failure.violations())
+        status::AddQuotaViolation(out, {v.subject(), v.description()});
+    }
+  }
+  return out;
 }
 
 ClearFlowClient::ClearFlowClient(const std::string& target, std::chrono::milliseconds deadline)
@@ -133,9 +155,25 @@ absl::StatusOr<v1::OperationProgress> ClearFlowClient::CancelOperation(
       &v1::ClearFlowService::Stub::CancelOperation, request);
 }
 
-absl::StatusOr<v1::ListDatasetsResponse> ClearFlowClient::ListDatasets() {
+absl::StatusOr<v1::ListDatasetsResponse> ClearFlowClient::ListDatasets(
+    int32_t page_size, const std::string& page_token) {
+  v1::ListDatasetsRequest request;
+  request.set_page_size(page_size);
+  request.set_page_token(page_token);
   return Unary<v1::ListDatasetsRequest, v1::ListDatasetsResponse>(
-      &v1::ClearFlowService::Stub::ListDatasets, v1::ListDatasetsRequest());
+      &v1::ClearFlowService::Stub::ListDatasets, request);
+}
+
+absl::StatusOr<v1::ListDatasetsResponse> ClearFlowClient::ListAllDatasets() {
+  v1::ListDatasetsResponse all;
+  std::string token;
+  do {  // the largest pages the server gives, for the fewest round trips
+    absl::StatusOr<v1::ListDatasetsResponse> page = ListDatasets(kLargestPage, token);
+    if (!page.ok()) return page.status();
+    for (v1::DatasetSummary& d : *page->mutable_datasets()) *all.add_datasets() = std::move(d);
+    token = page->next_page_token();
+  } while (!token.empty());
+  return all;
 }
 
 absl::StatusOr<v1::Dataset> ClearFlowClient::GetDataset(const std::string& name) {
@@ -150,7 +188,7 @@ absl::StatusOr<v1::AttributeStats> ClearFlowClient::ComputeAttributeStats(
   v1::ComputeAttributeStatsRequest request;
   request.set_dataset(dataset);
   request.set_attribute(attribute);
-  request.set_step(step);
+  request.set_time_step(step);
   return Unary<v1::ComputeAttributeStatsRequest, v1::AttributeStats>(
       &v1::ClearFlowService::Stub::ComputeAttributeStats, request);
 }
@@ -206,8 +244,24 @@ absl::Status ClearFlowClient::DeleteSession(const std::string& name) {
       .status();
 }
 
-absl::StatusOr<v1::ListObjectsResponse> ClearFlowClient::ListObjects(const std::string& session) {
+absl::StatusOr<v1::ListObjectsResponse> ClearFlowClient::ListAllObjects(
+    const std::string& session) {
+  v1::ListObjectsResponse all;
+  std::string token;
+  do {
+    absl::StatusOr<v1::ListObjectsResponse> page = ListObjects(session, kLargestPage, token);
+    if (!page.ok()) return page.status();
+    for (v1::ObjectInfo& o : *page->mutable_objects()) *all.add_objects() = std::move(o);
+    token = page->next_page_token();
+  } while (!token.empty());
+  return all;
+}
+
+absl::StatusOr<v1::ListObjectsResponse> ClearFlowClient::ListObjects(
+    const std::string& session, int32_t page_size, const std::string& page_token) {
   v1::ListObjectsRequest request;
+  request.set_page_size(page_size);
+  request.set_page_token(page_token);
   request.set_session(session);
   return Unary<v1::ListObjectsRequest, v1::ListObjectsResponse>(
       &v1::ClearFlowService::Stub::ListObjects, request);

@@ -38,7 +38,9 @@ class InteractStream {
   bool finished_ = false;
 };
 
-// grpc::Status -> absl::Status (shared code numbers).
+// grpc::Status -> absl::Status (shared code numbers). The google.rpc.BadRequest and
+// QuotaFailure details the server sends come along as violations
+// (common/status/field_violation.h: status::FieldViolationsOf, QuotaViolationsOf).
 absl::Status FromGrpcStatus(const grpc::Status& status);
 
 class ClearFlowClient {
@@ -63,7 +65,11 @@ class ClearFlowClient {
   // Asks the request with that id to stop; returns its progress when asked.
   absl::StatusOr<v1::OperationProgress> CancelOperation(const std::string& request_id);
 
-  absl::StatusOr<v1::ListDatasetsResponse> ListDatasets();
+  // One page (page_size 0 = the server's default of 100; page_token "" = the first page).
+  absl::StatusOr<v1::ListDatasetsResponse> ListDatasets(int32_t page_size = 0,
+                                                        const std::string& page_token = "");
+  // Every page, the datasets in listing order (next_page_token empty).
+  absl::StatusOr<v1::ListDatasetsResponse> ListAllDatasets();
   absl::StatusOr<v1::Dataset> GetDataset(const std::string& name);
   absl::StatusOr<v1::AttributeStats> ComputeAttributeStats(const std::string& dataset,
                                                            const std::string& attribute,
@@ -76,7 +82,11 @@ class ClearFlowClient {
       const v1::ComputeStreamSurfaceRequest& request);
   absl::StatusOr<v1::Session> CreateSession(uint32_t ttl_seconds);
   absl::Status DeleteSession(const std::string& name);
-  absl::StatusOr<v1::ListObjectsResponse> ListObjects(const std::string& session);
+  // One page of a session's objects, as ListDatasets.
+  absl::StatusOr<v1::ListObjectsResponse> ListObjects(const std::string& session,
+                                                      int32_t page_size = 0,
+                                                      const std::string& page_token = "");
+  absl::StatusOr<v1::ListObjectsResponse> ListAllObjects(const std::string& session);
   // The object's .vtp file, reassembled from the streamed chunks.
   absl::StatusOr<std::string> GetObjectGeometry(const std::string& name);
   absl::Status DeleteObject(const std::string& name);

@@ -1,5 +1,6 @@
 // clearflow: the command-line client. One verb per capability; --json prints machine-readable
-// results on stdout. Errors go to stderr as "clearflow: CODE: message" with a non-zero exit.
+// results on stdout. Errors go to stderr as "clearflow: CODE: message" (with --json one JSON
+// object with the field violations) and a non-zero exit.
 //   clearflow --server 127.0.0.1:50071 --json datasets
 //   clearflow --server 127.0.0.1:50071 describe cylinder/cylinder.pvd
 //   clearflow --server 127.0.0.1:50071 stats box/box.vtk --attribute q
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
   AddOperationVerbs(app, context, verbs);
   AddVisibilityVerbs(app, context, verbs);
   CLI11_PARSE(app, argc, argv);
+  SetJsonErrors(context.json_output);
   for (const Verb& verb : verbs)
     if (verb.command->parsed()) return verb.run();
   return 2;

@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "absl/strings/str_cat.h"
+#include "common/status/field_violation.h"
 #include "common/field/trilinear_sampler.h"
 #include "common/integrate/curve_arena.h"
 #include "common/integrate/operation_progress.h"
@@ -17,13 +18,13 @@ namespace clearflow::integrate {
 absl::Status CurveParams::Validate() const {
   if (absl::Status s = integrator.Validate(); !s.ok()) return s;
   if (!std::isfinite(seed_time))
-    return absl::InvalidArgumentError(absl::StrCat("seed_time must be finite, got ", seed_time));
+    return status::InvalidField("seed_time", absl::StrCat("must be finite, got ", seed_time));
   if (num_threads < 0)
-    return absl::InvalidArgumentError(absl::StrCat("num_threads must be >= 0, got ", num_threads));
+    return status::InvalidField("num_threads", absl::StrCat("must be >= 0, got ", num_threads));
   if (max_total_vertices < 1 || max_total_vertices > kMaxTotalVerticesLimit)
-    return absl::InvalidArgumentError(absl::StrCat("max_total_vertices must be in [1, ",
-                                                   kMaxTotalVerticesLimit, "], got ",
-                                                   max_total_vertices));
+    return status::InvalidField("max_total_vertices",
+                                absl::StrCat("must be in [1, ", kMaxTotalVerticesLimit,
+                                             "], got ", max_total_vertices));
   return absl::OkStatus();
 }
 

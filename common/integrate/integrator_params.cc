@@ -3,6 +3,7 @@
 #include <string>
 
 #include "absl/strings/str_cat.h"
+#include "common/status/field_violation.h"
 
 namespace clearflow::integrate {
 
@@ -24,8 +25,8 @@ namespace {
 
 absl::Status Positive(std::string_view name, double v, bool allow_inf) {
   if (!(v > 0.0) || (!allow_inf && !std::isfinite(v)))
-    return absl::InvalidArgumentError(absl::StrCat(
-        std::string(name), " must be ", allow_inf ? "> 0" : "finite and > 0", ", got ", v));
+    return status::InvalidField(
+        name, absl::StrCat("must be ", allow_inf ? "> 0" : "finite and > 0", ", got ", v));
   return absl::OkStatus();
 }
 
@@ -41,18 +42,21 @@ absl::Status IntegratorParams::Validate() const {
   if (absl::Status s = Positive("max_time", max_time, true); !s.ok()) return s;
   if (absl::Status s = Positive("max_length", max_length, true); !s.ok()) return s;
   if (!(terminal_speed >= 0.0) || !std::isfinite(terminal_speed))
-    return absl::InvalidArgumentError(
-        absl::StrCat("terminal_speed must be finite and >= 0, got ", terminal_speed));
+    return status::InvalidField("terminal_speed",
+                                absl::StrCat("must be finite and >= 0, got ", terminal_speed));
   if (max_steps < 1 || max_steps > kMaxStepsLimit)
-    return absl::InvalidArgumentError(absl::StrCat("max_steps must be in [1, ", kMaxStepsLimit,
-                                                   "], got ", max_steps));
+    return status::InvalidField(
+        "max_steps", absl::StrCat("must be in [1, ", kMaxStepsLimit, "], got ", max_steps));
   if (method == Method::kRK45) {
     if (absl::Status s = Positive("min_step_size", min_step_size, false); !s.ok()) return s;
     if (absl::Status s = Positive("max_step_size", max_step_size, false); !s.ok()) return s;
     if (!(min_step_size <= step_size && step_size <= max_step_size))
-      return absl::InvalidArgumentError(absl::StrCat(
-          "RK45 needs min_step_size <= step_size <= max_step_size, got ", min_step_size, " <= ",
-          step_size, " <= ", max_step_size));
+      return status::InvalidField(
+          "step_size",
+          absl::StrCat("must lie in [min_step_size, max_step_size] for RK45, got ", min_step_size,
+                       " <= ", step_size, " <= ", max_step_size),
+          absl::StrCat("RK45 needs min_step_size <= step_size <= max_step_size, got ",
+                       min_step_size, " <= ", step_size, " <= ", max_step_size));
   }
   return absl::OkStatus();
 }

@@ -10,6 +10,7 @@
 #include "common/io/dataset_reader.h"
 #include "common/io/file_scope.h"
 #include "common/io/pvd_reader.h"
+#include "common/status/field_violation.h"
 #include "server/dataset/dataset_name.h"
 
 namespace clearflow::server {
@@ -150,7 +151,7 @@ absl::StatusOr<std::shared_ptr<derived::DerivedFields>> DatasetRegistry::Derived
   if (!snapshot.ok()) return snapshot.status();
   const size_t bytes = field::SnapshotBytes(**snapshot);
   if (bytes > options_.derived_cache_bytes)
-    return absl::ResourceExhaustedError(absl::StrCat(
+    return status::QuotaExceeded("--cache-mb", absl::StrCat(
         "step ", step, " of '", name, "' holds ", bytes / kMiB,
         " MiB, more than the whole derived-data cache of ", options_.derived_cache_bytes / kMiB,
         " MiB (--cache-mb)"));
@@ -185,7 +186,7 @@ absl::StatusOr<std::shared_ptr<const field::PointArray>> DatasetRegistry::Attrib
         extra += AttributeBytes(derived::Attribute::kGradient, points);
       if (extra > 0) {
         if (it->bytes + extra > options_.derived_cache_bytes)
-          return absl::ResourceExhaustedError(absl::StrCat(
+          return status::QuotaExceeded("--cache-mb", absl::StrCat(
               "attribute '", std::string(derived::AttributeName(attribute)), "' of '", it->name, "' step ",
               it->step, " would bring its cached data to ", (it->bytes + extra) / kMiB,
               " MiB, more than the whole derived-data cache of ",

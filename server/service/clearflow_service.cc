@@ -3,13 +3,18 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <filesystem>
 
 #include "absl/strings/str_cat.h"
 #include "common/derived/attributes.h"
 #include "common/derived/derived_fields.h"
 #include "common/derived/scalar_stats.h"
+#include "common/status/field_violation.h"
 #include "common/status/status_macros.h"
+#include "server/dataset/dataset_name.h"
+#include "server/service/enum_convert.h"
 #include "server/service/guarded.h"
+#include "server/service/page_token.h"
 
 namespace clearflow::server {
 namespace {
@@ -56,19 +61,48 @@ void ArrayRange(const field::Snapshot& snapshot, const field::PointArray& array,
   if (lo > hi) lo = hi = 0;  // no valid point
 }
 
+constexpr std::string_view kDatasetsList = "datasets";
+
+// Where the page after dataset `after` starts in the listing (builtin datasets, then files in
+// path order). A file named by a token may have been removed since: the page starts at the
+// first file after it in path order, so nothing repeats or is skipped.
+absl::StatusOr<size_t> DatasetPageStart(const std::vector<DatasetEntry>& entries,
+                                        const std::string& after) {
+  if (after.empty()) return 0;
+  const auto is_builtin = [](const DatasetEntry& e) { return e.format == "builtin"; };
+  if (IsBuiltinName(after)) {
+    for (size_t i = 0; i < entries.size(); ++i)
+      if (is_builtin(entries[i]) && entries[i].name == after) return i + 1;
+    return status::InvalidField("page_token", "names no dataset of this server");
+  }
+  const std::filesystem::path last(after);
+  for (size_t i = 0; i < entries.size(); ++i)
+    if (!is_builtin(entries[i]) && std::filesystem::path(entries[i].name) > last) return i;
+  return entries.size();
+}
+
 }  // namespace
 
 grpc::Status ClearFlowServiceImpl::ListDatasets(grpc::ServerContext* context,
-                                                const v1::ListDatasetsRequest*,
+                                                const v1::ListDatasetsRequest* request,
                                                 v1::ListDatasetsResponse* response) {
   return Serve(context, {"ListDatasets", "", ""}, response, [&](Call&) -> absl::Status {
-    for (const DatasetEntry& e : registry_.List()) {
+    ASSIGN_OR_RETURN(const int page_size, PageSize(request->page_size()));
+    ASSIGN_OR_RETURN(const std::string after,
+                     DecodePageToken(request->page_token(), kDatasetsList));
+    const std::vector<DatasetEntry> entries = registry_.List();
+    ASSIGN_OR_RETURN(const size_t begin, DatasetPageStart(entries, after));
+    const size_t end = std::min(entries.size(), begin + size_t(page_size));
+    for (size_t i = begin; i < end; ++i) {
+      const DatasetEntry& e = entries[i];
       v1::DatasetSummary* s = response->add_datasets();
       s->set_name(e.name);
-      s->set_format(e.format);
+      s->set_format(DatasetFormatFromName(e.format));
       s->set_description(e.description);
       s->set_file_bytes(e.file_bytes);
     }
+    if (end < entries.size())
+      response->set_next_page_token(EncodePageToken(kDatasetsList, entries[end - 1].name));
     return absl::OkStatus();
   });
 }
@@ -89,7 +123,7 @@ absl::Status ClearFlowServiceImpl::HandleGetDataset(const v1::GetDatasetRequest&
   RETURN_IF_ERROR(Stage(call, "describe", 0.9, 1));
   const field::UniformGrid& grid = first->grid;
   response.set_name(request.name());
-  response.set_format(format);
+  response.set_format(DatasetFormatFromName(format));
   const math::Index3 dims = grid.Dims();
   const math::Vec3 lo = grid.BoundsMin(), hi = grid.BoundsMax();
   for (int a = 0; a < 3; ++a) {
@@ -136,14 +170,16 @@ grpc::Status ClearFlowServiceImpl::ComputeAttributeStats(
 absl::Status ClearFlowServiceImpl::HandleStats(const v1::ComputeAttributeStatsRequest& request,
                                                v1::AttributeStats& response, Call* call) {
   if (request.attribute().empty())
-    return absl::InvalidArgumentError("attribute is required (e.g. 'q')");
+    return status::InvalidField("attribute", "is required (e.g. 'q')");
   ASSIGN_OR_RETURN(derived::Attribute attribute, derived::AttributeFromName(request.attribute()));
   if (derived::AttributeKind(attribute) != field::ArrayKind::kScalar)
-    return absl::InvalidArgumentError(absl::StrCat(
-        "attribute '", request.attribute(), "' is not a scalar; statistics need a scalar"));
+    return status::InvalidField(
+        "attribute", "is not a scalar; statistics need a scalar",
+        absl::StrCat("attribute '", request.attribute(),
+                     "' is not a scalar; statistics need a scalar"));
   const auto start = std::chrono::steady_clock::now();
   RETURN_IF_ERROR(Stage(call, "load", 0, 0.3));
-  ASSIGN_OR_RETURN(auto fields, registry_.Derived(request.dataset(), request.step()));
+  ASSIGN_OR_RETURN(auto fields, registry_.Derived(request.dataset(), request.time_step()));
   RETURN_IF_ERROR(Stage(call, "derive", 0.3, 0.9));
   ASSIGN_OR_RETURN(auto values, registry_.Attribute(fields, attribute));
   RETURN_IF_ERROR(Stage(call, "stats", 0.9, 1));
@@ -153,7 +189,7 @@ absl::Status ClearFlowServiceImpl::HandleStats(const v1::ComputeAttributeStatsRe
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   response.set_dataset(request.dataset());
   response.set_attribute(request.attribute());
-  response.set_step(request.step());
+  response.set_time_step(request.time_step());
   response.set_time(snapshot.time);
   response.set_count(stats.count);
   response.set_min(stats.min);

@@ -11,6 +11,7 @@
 #include "common/integrate/integral_curves.h"
 #include "common/integrate/particle_family.h"
 #include "common/io/vtp_writer.h"
+#include "common/status/field_violation.h"
 #include "common/status/operation_control.h"
 #include "common/status/status_macros.h"
 #include "common/surface/mesh_quality.h"
@@ -37,30 +38,12 @@ absl::Status CheckSession(SessionStore& sessions, const std::string& session) {
   return sessions.Get(session).status();
 }
 
-// Counts of every curve's termination reasons from the cell arrays TracePathlinesToPolyData
-// writes ("termination", "termination_backward").
-void AddTerminations(const mesh::PolyData& poly, v1::ComputeStreamlinesResponse& response) {
-  std::map<std::string, uint64_t> counts;
-  for (const mesh::DataArray& a : poly.cell_data) {
-    if (a.name != "termination" && a.name != "termination_backward") continue;
-    for (float v : a.values) {
-      const auto t = static_cast<integrate::Termination>(int(v));
-      if (t != integrate::Termination::kNone) ++counts[std::string(integrate::TerminationName(t))];
-    }
-  }
-  for (const auto& [reason, count] : counts) {
-    v1::TerminationCount* t = response.add_terminations();
-    t->set_reason(reason);
-    t->set_count(count);
-  }
-}
-
 // Families move particles forward in time only.
 absl::StatusOr<integrate::IntegratorParams> FamilyIntegrator(const v1::IntegrationParams& p) {
   ASSIGN_OR_RETURN(integrate::CurveParams params, FromProto(p));
   if (params.direction != integrate::Direction::kForward)
-    return absl::InvalidArgumentError(
-        "params.direction must be forward for a family (particles move forward in time)");
+    return status::InvalidField("params.direction",
+                                "must be forward for a family (particles move forward in time)");
   return params.integrator;
 }
 
@@ -80,12 +63,14 @@ MemberCounts SurfaceCounts(const mesh::PolyData& poly) {
 // Parameter-space refinement of a surface family; 0 = none.
 absl::StatusOr<surface::FamilyRefinement> Refinement(double max_edge_length) {
   if (!(std::isfinite(max_edge_length) && max_edge_length >= 0))
-    return absl::InvalidArgumentError(absl::StrCat(
-        "max_edge_length must be finite and >= 0 (0 = no refinement), got ", max_edge_length));
+    return status::InvalidField(
+        "max_edge_length",
+        absl::StrCat("must be finite and >= 0 (0 = no refinement), got ", max_edge_length));
   surface::FamilyRefinement refinement;
   refinement.max_edge_length = max_edge_length;
   if (absl::Status s = refinement.Validate(); !s.ok())
-    return absl::InvalidArgumentError(absl::StrCat("max_edge_length: ", s.message()));
+    return status::InvalidField("max_edge_length", std::string(s.message()),
+                                absl::StrCat("max_edge_length: ", s.message()));
   return refinement;
 }
 
@@ -147,7 +132,7 @@ absl::Status ClearFlowServiceImpl::HandlePathlines(const v1::ComputePathlinesReq
   ASSIGN_OR_RETURN(auto source, integrate::UnsteadyVelocitySource::Make(*series, t0, t1));
   ASSIGN_OR_RETURN(mesh::PolyData poly, integrate::TracePathlinesToPolyData(
                                             source, seeds, {}, params, {}, control));
-  AddTerminations(poly, response);
+  AddTerminationCounts(poly, response);
   response.set_num_curves(uint64_t(poly.NumLines()));
   response.set_num_points(uint64_t(poly.NumPoints()));
   if (request.session().empty() || !request.omit_geometry()) response.set_vtp(io::VtpBytes(poly));
@@ -167,8 +152,7 @@ absl::Status ClearFlowServiceImpl::HandlePathSurface(const v1::ComputePathSurfac
   ASSIGN_OR_RETURN(SeedLine line, SeedLineFromProto(request.seed_start(), request.seed_end(),
                                                     request.seed_points()));
   ASSIGN_OR_RETURN(surface::StreamSurfaceParams params,
-                   FrontParams(request.params(), request.front_advance(), request.length(),
-                               line.curve));
+                   FrontParams(request.params(), FrontExtentOf(request), line.curve));
   RETURN_IF_ERROR(CheckSession(sessions_, request.session()));
   ASSIGN_OR_RETURN(auto series, registry_.Open(request.dataset()));
   const TimeRange range = RangeOf(*series);

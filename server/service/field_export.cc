@@ -31,7 +31,7 @@ absl::Status ClearFlowServiceImpl::HandleExportField(const v1::ExportFieldReques
     return absl::InvalidArgumentError(
         "omit_source_arrays needs at least one entry in attributes, or the file would be empty");
   RETURN_IF_ERROR(Stage(call, "load", 0, 0.2));
-  ASSIGN_OR_RETURN(auto fields, registry_.Derived(request.dataset(), request.step()));
+  ASSIGN_OR_RETURN(auto fields, registry_.Derived(request.dataset(), request.time_step()));
   RETURN_IF_ERROR(Stage(call, "derive", 0.2, 0.5));
   const field::Snapshot& source = *fields->snapshot();
   // Copy the grid and the arrays to write; the cached snapshot stays untouched.

@@ -2,9 +2,11 @@
 // that Render and Interact can draw like a computed one.
 #include "absl/strings/str_cat.h"
 #include "common/io/vtp_reader.h"
+#include "common/status/field_violation.h"
 #include "common/status/status_macros.h"
 #include "server/service/clearflow_service.h"
 #include "server/service/guarded.h"
+#include "server/service/proto_convert.h"
 
 namespace clearflow::server {
 namespace {
@@ -21,23 +23,16 @@ grpc::Status ClearFlowServiceImpl::ImportObject(grpc::ServerContext* context,
   return Serve(context, {"ImportObject", request->session(), request->dataset()}, response,
                [&](Call&) -> absl::Status {
     RETURN_IF_ERROR(sessions_.Get(request->session()).status());
-    if (request->vtp().empty()) return absl::InvalidArgumentError("vtp is empty");
+    if (request->vtp().empty()) return status::InvalidField("vtp", "is empty");
     if (request->vtp().size() > kMaxImportBytes)
-      return absl::ResourceExhaustedError(absl::StrCat("vtp has ", request->vtp().size(),
+      return status::QuotaExceeded("vtp", absl::StrCat("vtp has ", request->vtp().size(),
                                                        " bytes; the limit is ", kMaxImportBytes));
     ASSIGN_OR_RETURN(mesh::PolyData poly, io::ParseVtp(request->vtp(), "ImportObjectRequest.vtp"));
     const std::string dataset = request->dataset().empty() ? "imported" : request->dataset();
     ASSIGN_OR_RETURN(std::string name,
                      sessions_.AddObject(request->session(), "imported", dataset, std::move(poly)));
     ASSIGN_OR_RETURN(auto object, sessions_.GetObject(name));
-    response->set_name(object->name);
-    response->set_kind(object->kind);
-    response->set_dataset(object->dataset);
-    response->set_points(uint64_t(object->geometry.NumPoints()));
-    response->set_lines(uint64_t(object->geometry.NumLines()));
-    response->set_triangles(object->geometry.triangles.size());
-    for (const auto& a : object->geometry.point_data) response->add_point_arrays(a.name);
-    response->set_bytes(object->bytes);
+    ToProto(*object, *response);
     return absl::OkStatus();
   });
 }

@@ -1,11 +1,11 @@
 // ComputeStreamlines and ComputeStreamSurface: translate, run common/integrate and
 // common/surface on the step's field, return the geometry as .vtp bytes.
 #include <chrono>
-#include <map>
 
 #include "absl/strings/str_cat.h"
 #include "common/derived/attributes.h"
 #include "common/io/vtp_writer.h"
+#include "common/status/field_violation.h"
 #include "common/status/status_macros.h"
 #include "common/surface/mesh_quality.h"
 #include "common/surface/stream_surface.h"
@@ -31,9 +31,13 @@ absl::Status ResolveAttributes(const google::protobuf::RepeatedPtrField<std::str
                                std::vector<integrate::AttributeSpec>& specs) {
   for (int i = 0; i < names.size(); ++i) {
     auto attribute = derived::AttributeFromName(std::string_view(names[i]));
-    if (!attribute.ok())
-      return absl::Status(attribute.status().code(),
-                          absl::StrCat("attributes[", i, "]: ", attribute.status().message()));
+    if (!attribute.ok()) {
+      const std::string field = absl::StrCat("attributes[", i, "]");
+      const std::string message = absl::StrCat(field, ": ", attribute.status().message());
+      if (attribute.status().code() == absl::StatusCode::kInvalidArgument)
+        return status::InvalidField(field, std::string(attribute.status().message()), message);
+      return absl::Status(attribute.status().code(), message);
+    }
     ASSIGN_OR_RETURN(auto array, registry.Attribute(fields, *attribute));
     keep.push_back(array);
     specs.push_back({names[i], array.get()});
@@ -54,22 +58,11 @@ absl::Status ClearFlowServiceImpl::HandleStreamlines(const v1::ComputeStreamline
                                                      v1::ComputeStreamlinesResponse& response,
                                                      Call* call) {
   const auto start = Clock::now();
-  if (request.seeds_size() == 0)
-    return absl::InvalidArgumentError("seeds must hold at least 1 point");
-  if (request.seeds_size() > integrate::kMaxSeeds)
-    return absl::ResourceExhaustedError(absl::StrCat("seeds holds ", request.seeds_size(),
-                                                     " points, above the limit of ",
-                                                     integrate::kMaxSeeds));
-  std::vector<math::Vec3> seeds;
-  seeds.reserve(size_t(request.seeds_size()));
-  for (int i = 0; i < request.seeds_size(); ++i) {
-    ASSIGN_OR_RETURN(math::Vec3 seed, FromProto(request.seeds(i), absl::StrCat("seeds[", i, "]")));
-    seeds.push_back(seed);
-  }
+  ASSIGN_OR_RETURN(std::vector<math::Vec3> seeds, SeedsFromProto(request.seeds(), "seeds"));
   ASSIGN_OR_RETURN(integrate::CurveParams params, FromProto(request.params()));
   if (!request.session().empty()) RETURN_IF_ERROR(sessions_.Get(request.session()).status());
   RETURN_IF_ERROR(Stage(call, "load", 0, 0.05));
-  ASSIGN_OR_RETURN(auto fields, registry_.Derived(request.dataset(), request.step()));
+  ASSIGN_OR_RETURN(auto fields, registry_.Derived(request.dataset(), request.time_step()));
   ASSIGN_OR_RETURN(auto source, integrate::SteadyVelocitySource::Make(fields->snapshot()));
   RETURN_IF_ERROR(Stage(call, "derive", 0.05, 0.1));
   std::vector<std::shared_ptr<const field::PointArray>> keep;
@@ -81,17 +74,9 @@ absl::Status ClearFlowServiceImpl::HandleStreamlines(const v1::ComputeStreamline
   // "termination" hold every curve's Termination values.
   ASSIGN_OR_RETURN(mesh::PolyData poly, integrate::TraceStreamlinesToPolyData(
                                             source, seeds, params, specs, ControlOf(call)));
-  std::map<std::string, uint64_t> terminations;
-  for (const mesh::DataArray& a : poly.cell_data) {
-    if (a.name != "termination" && a.name != "termination_backward") continue;
-    for (float v : a.values) {
-      const auto t = static_cast<integrate::Termination>(int(v));
-      if (t != integrate::Termination::kNone)
-        ++terminations[std::string(integrate::TerminationName(t))];
-    }
-  }
   const uint64_t num_curves = uint64_t(poly.NumLines());
   const uint64_t num_points = uint64_t(poly.NumPoints());
+  AddTerminationCounts(poly, response);
   RETURN_IF_ERROR(Stage(call, "encode", 0.85, 0.97));
   if (request.session().empty() || !request.omit_geometry()) response.set_vtp(io::VtpBytes(poly));
   RETURN_IF_ERROR(Stage(call, "store", 0.97, 1));
@@ -100,11 +85,6 @@ absl::Status ClearFlowServiceImpl::HandleStreamlines(const v1::ComputeStreamline
   response.set_object(object);
   response.set_num_curves(num_curves);
   response.set_num_points(num_points);
-  for (const auto& [reason, count] : terminations) {
-    v1::TerminationCount* t = response.add_terminations();
-    t->set_reason(reason);
-    t->set_count(count);
-  }
   response.set_compute_seconds(SecondsSince(start));
   return absl::OkStatus();
 }
@@ -121,51 +101,14 @@ absl::Status ClearFlowServiceImpl::HandleStreamSurface(
     const v1::ComputeStreamSurfaceRequest& request, v1::ComputeStreamSurfaceResponse& response,
     Call* call) {
   const auto start = Clock::now();
-  ASSIGN_OR_RETURN(math::Vec3 a, FromProto(request.seed_start(), "seed_start"));
-  ASSIGN_OR_RETURN(math::Vec3 b, FromProto(request.seed_end(), "seed_end"));
-  const int seed_points = request.seed_points() == 0 ? 100 : int(request.seed_points());
-  if (seed_points < 2 || seed_points > surface::kMaxSeedSamples)
-    return absl::InvalidArgumentError(absl::StrCat("seed_points must be in [2, ",
-                                                   surface::kMaxSeedSamples, "], got ",
-                                                   request.seed_points()));
-  if (!(std::isfinite(request.length()) && request.length() > 0))
-    return absl::InvalidArgumentError(absl::StrCat(
-        "length (how far the front advances) must be finite and > 0, got ", request.length()));
-  ASSIGN_OR_RETURN(surface::SeedingCurve curve,
-                   surface::SeedingCurve::FromPolyline({a, b}, seed_points));
-  ASSIGN_OR_RETURN(integrate::CurveParams curve_params, FromProto(request.params()));
-  if (curve_params.direction == integrate::Direction::kBoth)
-    return absl::InvalidArgumentError(
-        "params.direction must be forward or backward for a stream surface");
-  surface::StreamSurfaceParams params;
-  params.integrator = curve_params.integrator;
-  params.direction = curve_params.direction;
-  // Fronts are spaced by the step; the sub-steps of a front use the same size and unit.
-  const double front_step = request.params().step() > 0 ? request.params().step() : 0.05;
-  switch (request.front_advance()) {
-    case v1::FRONT_ADVANCE_UNSPECIFIED:
-    case v1::FRONT_ADVANCE_ARC_LENGTH:
-      params.front_advance = surface::FrontAdvance::kArcLength;
-      params.front_step_length = front_step;
-      params.max_length = request.length();
-      params.integrator.step_unit = integrate::StepUnit::kLength;
-      break;
-    case v1::FRONT_ADVANCE_TIME:
-      params.front_advance = surface::FrontAdvance::kTime;
-      params.front_step_time = front_step;
-      params.max_time = request.length();
-      break;
-    default:
-      return absl::InvalidArgumentError(
-          absl::StrCat("front_advance has unknown value ", request.front_advance()));
-  }
-  params.integrator.step_size = front_step;
-  params.max_edge_length = curve.Length() / double(seed_points - 1);
-  RETURN_IF_ERROR(params.Validate());
+  ASSIGN_OR_RETURN(SeedLine line, SeedLineFromProto(request.seed_start(), request.seed_end(),
+                                                    request.seed_points()));
+  ASSIGN_OR_RETURN(surface::StreamSurfaceParams params,
+                   FrontParams(request.params(), FrontExtentOf(request), line.curve));
   if (!request.session().empty()) RETURN_IF_ERROR(sessions_.Get(request.session()).status());
 
   RETURN_IF_ERROR(Stage(call, "load", 0, 0.05));
-  ASSIGN_OR_RETURN(auto fields, registry_.Derived(request.dataset(), request.step()));
+  ASSIGN_OR_RETURN(auto fields, registry_.Derived(request.dataset(), request.time_step()));
   ASSIGN_OR_RETURN(auto source, integrate::SteadyVelocitySource::Make(fields->snapshot()));
   params.seed_time = fields->snapshot()->time;
   RETURN_IF_ERROR(Stage(call, "derive", 0.05, 0.1));
@@ -174,7 +117,7 @@ absl::Status ClearFlowServiceImpl::HandleStreamSurface(
   RETURN_IF_ERROR(ResolveAttributes(request.attributes(), registry_, fields, keep, specs));
   RETURN_IF_ERROR(Stage(call, "advance fronts", 0.1, 0.85));
   ASSIGN_OR_RETURN(surface::IntegralSurface result,
-                   surface::StreamSurface(source, curve, params, specs, ControlOf(call)));
+                   surface::StreamSurface(source, line.curve, params, specs, ControlOf(call)));
   RETURN_IF_ERROR(Stage(call, "encode", 0.85, 0.97));
   const surface::MeshQuality quality =
       surface::ComputeQuality(result.mesh, params.max_edge_length);

@@ -49,6 +49,7 @@
 #include <thread>
 
 #include "absl/strings/str_cat.h"
+#include "common/status/field_violation.h"
 #include "common/status/status_macros.h"
 #include "server/render/image.h"
 #include "server/service/call.h"
@@ -76,6 +77,18 @@ absl::Status Prefixed(const absl::Status& status, absl::string_view where) {
     out.SetPayload(type_url, payload);
   });
   return out;
+}
+
+// The LiveObject field that holds the recipe ("streamlines", ...): where a recipe's field paths
+// sit in the InteractRequest.
+std::string RecipeField(const v1::LiveObject& object) {
+  switch (object.recipe_case()) {
+    case v1::LiveObject::kStreamlines: return "streamlines";
+    case v1::LiveObject::kStreamSurface: return "stream_surface";
+    case v1::LiveObject::kPathlines: return "pathlines";
+    case v1::LiveObject::kPathSurface: return "path_surface";
+    default: return "recipe";
+  }
 }
 
 // Items name a live object as "live/ID".
@@ -111,12 +124,12 @@ using LiveMap = std::map<std::string, LiveState>;
 
 absl::Status CheckLiveId(const std::string& id) {
   if (id.empty() || id.size() > 64)
-    return absl::InvalidArgumentError(
-        absl::StrCat("id must have 1 to 64 characters, got ", id.size()));
+    return status::InvalidField("id", absl::StrCat("must have 1 to 64 characters, got ", id.size()));
   for (char ch : id)
     if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-'))
-      return absl::InvalidArgumentError(
-          absl::StrCat("id '", id, "' may only hold letters, digits, '_' and '-'"));
+      return status::InvalidField("id", "may only hold letters, digits, '_' and '-'",
+                                  absl::StrCat("id '", id,
+                                               "' may only hold letters, digits, '_' and '-'"));
   return absl::OkStatus();
 }
 
@@ -128,8 +141,9 @@ absl::StatusOr<RenderItems> ResolveLive(const RenderItems& items, const LiveMap&
     if (name.rfind(kLivePrefix, 0) != 0) continue;
     auto it = live.find(name.substr(sizeof(kLivePrefix) - 1));
     if (it == live.end())
-      return absl::InvalidArgumentError(absl::StrCat(
-          "items[", i, "].object '", name, "' names no live object (send it in live first)"));
+      return status::InvalidField(
+          absl::StrCat("items[", i, "].object"),
+          absl::StrCat("'", name, "' names no live object (send it in live first)"));
     out[i].set_object(it->second.object);
   }
   return out;
@@ -141,8 +155,8 @@ absl::Status ApplyRake(const v1::SeedRake& rake, Request& request) {
   constexpr uint32_t kMaxRakeSeeds = 100'000;
   if (rake.count() == 0) return absl::OkStatus();
   if (rake.count() > kMaxRakeSeeds)
-    return absl::InvalidArgumentError(absl::StrCat("rake.count must be <= ", kMaxRakeSeeds,
-                                                   ", got ", rake.count()));
+    return status::InvalidField("rake.count",
+                                absl::StrCat("must be <= ", kMaxRakeSeeds, ", got ", rake.count()));
   request.clear_seeds();
   const uint32_t n = rake.count();
   for (uint32_t k = 0; k < n; ++k) {
@@ -329,7 +343,8 @@ class InteractStream final : public grpc::ServerBidiReactor<v1::InteractRequest,
       ASSIGN_OR_RETURN(const auto size, ImageSize(width, height));
       const auto [w, h] = size;
       if (request.png_level() > 9)
-        return absl::InvalidArgumentError(
+        return status::InvalidField(
+            "png_level", absl::StrCat("must be in [0, 9], got ", request.png_level()),
             absl::StrCat(where, "png_level must be in [0, 9], got ", request.png_level()));
       if (!request.session().empty()) {
         std::lock_guard<std::recursive_mutex> lock(mu_);  // End reads it for the log line
@@ -347,7 +362,8 @@ class InteractStream final : public grpc::ServerBidiReactor<v1::InteractRequest,
         const v1::LiveObject& object = request.live(i);
         const std::string live_where = absl::StrCat(where, "live[", i, "]");
         if (absl::Status c = CheckLiveId(object.id()); !c.ok())
-          return Prefixed(c, live_where + ".");
+          return status::PrefixFieldPaths(Prefixed(c, live_where + "."),
+                                          absl::StrCat("live[", i, "]."));
         if (session_.empty())
           return absl::InvalidArgumentError(
               absl::StrCat(live_where, ": live objects need the stream's session"));
@@ -358,7 +374,9 @@ class InteractStream final : public grpc::ServerBidiReactor<v1::InteractRequest,
             compute_(object, session_, absl::StrCat(id_, ":", object.id()),
                      [this] { return Cancelled(); });
         if (!name.ok())
-          return Prefixed(name.status(), absl::StrCat(live_where, " (", object.id(), "): "));
+          return status::PrefixFieldPaths(
+              Prefixed(name.status(), absl::StrCat(live_where, " (", object.id(), "): ")),
+              absl::StrCat("live[", i, "].", RecipeField(object), "."));
         if (!state.object.empty()) sessions_.DeleteObject(state.object).IgnoreError();
         state = {std::move(recipe), *name};
         recomputed.push_back(object.id());
@@ -535,7 +553,8 @@ grpc::ServerBidiReactor<v1::InteractRequest, v1::Frame>* ClearFlowServiceImpl::I
   if (!id.ok())
     refusal = id.status();
   else if (!admitted)
-    refusal = absl::ResourceExhaustedError(
+    refusal = status::QuotaExceeded(
+        "--max-streams",
         absl::StrCat("the server has the maximum of ", max_streams_,
                      " interactive streams open (--max-streams); close one"));
   else if (!renderer_)

@@ -4,9 +4,11 @@
 #include <grpcpp/server_context.h>
 
 #include "absl/strings/str_cat.h"
+#include "common/status/field_violation.h"
 #include "common/status/status_macros.h"
 #include "server/log/log.h"
 #include "server/service/clearflow_service.h"
+#include "server/service/enum_convert.h"
 #include "server/service/guarded.h"
 
 namespace clearflow::server {
@@ -17,7 +19,7 @@ void ToProto(const Operation& operation, const Operation::Progress& p,
   out.set_request_id(operation.id());
   out.set_method(operation.method());
   out.set_fraction(p.fraction);
-  out.set_stage(p.stage);
+  out.set_stage(OperationStageFromName(p.stage));
   out.set_done(p.done);
   if (p.done) {
     out.set_code(int(p.status.code()));
@@ -35,7 +37,7 @@ grpc::Status ClearFlowServiceImpl::WatchOperation(
     grpc::ServerWriter<v1::OperationProgress>* writer) {
   return Guarded("WatchOperation", [&]() -> absl::Status {
     if (request->request_id().empty())
-      return absl::InvalidArgumentError("request_id is required (the x-request-id to follow)");
+      return status::InvalidField("request_id", "is required (the x-request-id to follow)");
     ASSIGN_OR_RETURN(std::shared_ptr<Operation> operation,
                      operations_.Find(request->request_id()));
     Operation::Progress p = operation->Get();

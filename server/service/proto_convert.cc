@@ -2,9 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "common/status/status_macros.h"
+#include "server/service/enum_convert.h"
+#include "common/status/field_violation.h"
 
 namespace clearflow::server {
 namespace {
@@ -13,9 +17,9 @@ namespace {
 absl::Status TakePositive(double value, const char* field, double* out) {
   if (value == 0.0) return absl::OkStatus();
   if (!std::isfinite(value) || value < 0.0)
-    return absl::InvalidArgumentError(
-        absl::StrCat("params.", field, " must be finite and > 0 (or 0 for the default), got ",
-                     value));
+    return status::InvalidField(
+        absl::StrCat("params.", field),
+        absl::StrCat("must be finite and > 0 (or 0 for the default), got ", value));
   *out = value;
   return absl::OkStatus();
 }
@@ -24,8 +28,13 @@ absl::Status TakePositive(double value, const char* field, double* out) {
 
 absl::StatusOr<math::Vec3> FromProto(const v1::Vec3& v, const std::string& field) {
   const math::Vec3 p(v.x(), v.y(), v.z());
-  if (!p.allFinite())
-    return absl::InvalidArgumentError(absl::StrCat(field, " must have finite coordinates"));
+  static constexpr const char* kAxes[] = {"x", "y", "z"};
+  for (int a = 0; a < 3; ++a)
+    if (!std::isfinite(p[a]))
+      return status::InvalidField(absl::StrCat(field, ".", kAxes[a]),
+                                  absl::StrCat("must be finite, got ", p[a]),
+                                  absl::StrCat(field, " must have finite coordinates (",
+                                               kAxes[a], " = ", p[a], ")"));
   return p;
 }
 
@@ -37,16 +46,16 @@ absl::StatusOr<integrate::CurveParams> FromProto(const v1::IntegrationParams& pa
     case v1::INTEGRATOR_RK4: ip.method = integrate::Method::kRK4; break;
     case v1::INTEGRATOR_RK45: ip.method = integrate::Method::kRK45; break;
     default:
-      return absl::InvalidArgumentError(
-          absl::StrCat("params.integrator has unknown value ", params.integrator()));
+      return status::InvalidField("params.integrator",
+                                  absl::StrCat("has unknown value ", params.integrator()));
   }
   switch (params.step_unit()) {
     case v1::STEP_UNIT_UNSPECIFIED:
     case v1::STEP_UNIT_TIME: ip.step_unit = integrate::StepUnit::kTime; break;
     case v1::STEP_UNIT_LENGTH: ip.step_unit = integrate::StepUnit::kLength; break;
     default:
-      return absl::InvalidArgumentError(
-          absl::StrCat("params.step_unit has unknown value ", params.step_unit()));
+      return status::InvalidField("params.step_unit",
+                                  absl::StrCat("has unknown value ", params.step_unit()));
   }
   switch (params.direction()) {
     case v1::DIRECTION_UNSPECIFIED:
@@ -54,15 +63,16 @@ absl::StatusOr<integrate::CurveParams> FromProto(const v1::IntegrationParams& pa
     case v1::DIRECTION_BACKWARD: out.direction = integrate::Direction::kBackward; break;
     case v1::DIRECTION_BOTH: out.direction = integrate::Direction::kBoth; break;
     default:
-      return absl::InvalidArgumentError(
-          absl::StrCat("params.direction has unknown value ", params.direction()));
+      return status::InvalidField("params.direction",
+                                  absl::StrCat("has unknown value ", params.direction()));
   }
-  if (absl::Status s = TakePositive(params.step(), "step", &ip.step_size); !s.ok()) return s;
+  if (absl::Status s = TakePositive(params.step_size(), "step_size", &ip.step_size); !s.ok())
+    return s;
   if (params.max_steps() > 0) {
     if (params.max_steps() > uint32_t(integrate::kMaxStepsLimit))
-      return absl::InvalidArgumentError(absl::StrCat("params.max_steps must be <= ",
-                                                     integrate::kMaxStepsLimit, ", got ",
-                                                     params.max_steps()));
+      return status::InvalidField("params.max_steps",
+                                  absl::StrCat("must be <= ", integrate::kMaxStepsLimit,
+                                               ", got ", params.max_steps()));
     ip.max_steps = params.max_steps();
   }
   if (absl::Status s = TakePositive(params.max_length(), "max_length", &ip.max_length); !s.ok())
@@ -78,17 +88,21 @@ absl::StatusOr<integrate::CurveParams> FromProto(const v1::IntegrationParams& pa
   if (absl::Status s = TakePositive(params.rel_tolerance(), "rel_tolerance", &ip.rel_tolerance);
       !s.ok())
     return s;
-  if (absl::Status s = TakePositive(params.min_step(), "min_step", &ip.min_step_size); !s.ok())
+  if (absl::Status s = TakePositive(params.min_step_size(), "min_step_size", &ip.min_step_size);
+      !s.ok())
     return s;
-  if (absl::Status s = TakePositive(params.max_step(), "max_step", &ip.max_step_size); !s.ok())
+  if (absl::Status s = TakePositive(params.max_step_size(), "max_step_size", &ip.max_step_size);
+      !s.ok())
     return s;
   if (ip.method == integrate::Method::kRK45) {
     // Keep the defaults consistent with a user-chosen initial step.
-    if (params.min_step() == 0.0) ip.min_step_size = std::min(ip.min_step_size, ip.step_size);
-    if (params.max_step() == 0.0) ip.max_step_size = std::max(ip.max_step_size, ip.step_size);
+    if (params.min_step_size() == 0.0)
+      ip.min_step_size = std::min(ip.min_step_size, ip.step_size);
+    if (params.max_step_size() == 0.0)
+      ip.max_step_size = std::max(ip.max_step_size, ip.step_size);
   }
-  if (absl::Status s = out.Validate(); !s.ok())
-    return absl::InvalidArgumentError(absl::StrCat("params: ", s.message()));
+  // Validate() names the members, which are the proto's field names under params.
+  if (absl::Status s = out.Validate(); !s.ok()) return status::WithFieldPrefix(s, "params.");
   return out;
 }
 
@@ -100,9 +114,9 @@ namespace clearflow::server {
 
 absl::StatusOr<std::vector<math::Vec3>> SeedsFromProto(
     const google::protobuf::RepeatedPtrField<v1::Vec3>& seeds, const std::string& field) {
-  if (seeds.empty()) return absl::InvalidArgumentError(field + " must hold at least 1 point");
+  if (seeds.empty()) return status::InvalidField(field, "must hold at least 1 point");
   if (seeds.size() > integrate::kMaxSeeds)
-    return absl::ResourceExhaustedError(absl::StrCat(field, " holds ", seeds.size(),
+    return status::QuotaExceeded(field, absl::StrCat(field, " holds ", seeds.size(),
                                                      " points, above the limit of ",
                                                      integrate::kMaxSeeds));
   std::vector<math::Vec3> out;
@@ -122,12 +136,12 @@ TimeRange RangeOf(const field::TimeSeries& series) {
 namespace {
 
 absl::Status CheckTime(double t, const std::string& field, const TimeRange& range) {
-  if (!std::isfinite(t))
-    return absl::InvalidArgumentError(absl::StrCat(field, " must be finite, got ", t));
+  if (!std::isfinite(t)) return status::InvalidField(field, absl::StrCat("must be finite, got ", t));
   if (!range.steady && (t < range.start || t > range.end))
-    return absl::InvalidArgumentError(absl::StrCat(field, " = ", t,
-                                                   " is outside the dataset's time range [",
-                                                   range.start, ", ", range.end, "]"));
+    return status::InvalidField(
+        field,
+        absl::StrCat("= ", t, " is outside the dataset's time range [", range.start, ", ",
+                     range.end, "]"));
   return absl::OkStatus();
 }
 
@@ -145,26 +159,31 @@ absl::StatusOr<std::vector<double>> TimesFromProto(const v1::TimeList& list,
   std::vector<double> out;
   if (list.times_size() > 0) {
     if (list.count() != 0 || list.start() != 0 || list.end() != 0)
-      return absl::InvalidArgumentError(
-          absl::StrCat(field, ": give either times or start/end/count, not both"));
+      return status::InvalidField(field, "gives both times and start/end/count: give one",
+                                  absl::StrCat(field, ": give either times or start/end/count, not both"));
     if (list.times_size() > kMaxFamilyTimes)
-      return absl::InvalidArgumentError(absl::StrCat(field, " holds ", list.times_size(),
-                                                     " times, above the limit of ",
-                                                     kMaxFamilyTimes));
+      return status::InvalidField(
+          absl::StrCat(field, ".times"),
+          absl::StrCat("holds ", list.times_size(), " times, above the limit of ",
+                       kMaxFamilyTimes),
+          absl::StrCat(field, " holds ", list.times_size(), " times, above the limit of ",
+                       kMaxFamilyTimes));
     out.assign(list.times().begin(), list.times().end());
   } else {
     if (list.count() == 0)
-      return absl::InvalidArgumentError(absl::StrCat(
-          field, " is required: a list of times, or start/end/count with count >= 1"));
+      return status::InvalidField(
+          field, "is required: a list of times, or start/end/count with count >= 1");
     if (list.count() > uint32_t(kMaxFamilyTimes))
-      return absl::InvalidArgumentError(absl::StrCat(field, ".count must be <= ",
-                                                     kMaxFamilyTimes, ", got ", list.count()));
+      return status::InvalidField(absl::StrCat(field, ".count"),
+                                  absl::StrCat("must be <= ", kMaxFamilyTimes, ", got ",
+                                               list.count()));
     if (absl::Status s = CheckTime(list.start(), field + ".start", range); !s.ok()) return s;
     if (absl::Status s = CheckTime(list.end(), field + ".end", range); !s.ok()) return s;
     if (list.count() > 1 && !(list.end() > list.start()))
-      return absl::InvalidArgumentError(absl::StrCat(field, ".end must be > ", field,
-                                                     ".start when count > 1, got start ",
-                                                     list.start(), ", end ", list.end()));
+      return status::InvalidField(absl::StrCat(field, ".end"),
+                                  absl::StrCat("must be > ", field,
+                                               ".start when count > 1, got start ",
+                                               list.start(), ", end ", list.end()));
     const int n = int(list.count());
     for (int k = 0; k < n; ++k)
       out.push_back(k + 1 == n && n > 1
@@ -176,8 +195,11 @@ absl::StatusOr<std::vector<double>> TimesFromProto(const v1::TimeList& list,
     if (absl::Status s = CheckTime(out[i], absl::StrCat(field, "[", i, "]"), range); !s.ok())
       return s;
     if (i > 0 && !(out[i] > out[i - 1]))
-      return absl::InvalidArgumentError(absl::StrCat(field, " must increase: ", field, "[", i,
-                                                     "] = ", out[i], " follows ", out[i - 1]));
+      return status::InvalidField(
+          absl::StrCat(field, "[", i, "]"),
+          absl::StrCat("= ", out[i], " follows ", out[i - 1], ": the times must increase"),
+          absl::StrCat(field, " must increase: ", field, "[", i, "] = ", out[i], " follows ",
+                       out[i - 1]));
   }
   return out;
 }
@@ -185,8 +207,9 @@ absl::StatusOr<std::vector<double>> TimesFromProto(const v1::TimeList& list,
 absl::Status CheckOutputsAfter(const std::vector<double>& outputs, double first,
                                const std::string& first_field) {
   if (!outputs.empty() && outputs.front() < first)
-    return absl::InvalidArgumentError(absl::StrCat("output_times[0] = ", outputs.front(),
-                                                   " must be >= ", first_field, " = ", first));
+    return status::InvalidField(
+        "output_times[0]",
+        absl::StrCat("= ", outputs.front(), " must be >= ", first_field, " = ", first));
   return absl::OkStatus();
 }
 
@@ -198,10 +221,12 @@ absl::StatusOr<SeedLine> SeedLineFromProto(const v1::Vec3& start, const v1::Vec3
   if (!b.ok()) return b.status();
   const int n = seed_points == 0 ? 100 : int(std::min<uint32_t>(seed_points, 1u << 30));
   if (n < 2 || n > surface::kMaxSeedSamples)
-    return absl::InvalidArgumentError(absl::StrCat(
-        "seed_points must be in [2, ", surface::kMaxSeedSamples, "], got ", seed_points));
+    return status::InvalidField("seed_points", absl::StrCat("must be in [2, ",
+                                                            surface::kMaxSeedSamples, "], got ",
+                                                            seed_points));
   if ((*b - *a).norm() == 0.0)
-    return absl::InvalidArgumentError("seed_start and seed_end must differ (a zero-length line)");
+    return status::InvalidField("seed_end", "must differ from seed_start (a zero-length line)",
+                                "seed_start and seed_end must differ (a zero-length line)");
   absl::StatusOr<surface::SeedingCurve> curve = surface::SeedingCurve::FromPolyline({*a, *b}, n);
   if (!curve.ok()) return curve.status();
   SeedLine line{*curve, {}};
@@ -211,38 +236,41 @@ absl::StatusOr<SeedLine> SeedLineFromProto(const v1::Vec3& start, const v1::Vec3
 }
 
 absl::StatusOr<surface::StreamSurfaceParams> FrontParams(const v1::IntegrationParams& proto,
-                                                         v1::FrontAdvance front, double length,
+                                                         const FrontExtent& extent,
                                                          const surface::SeedingCurve& curve) {
-  if (!(std::isfinite(length) && length > 0))
-    return absl::InvalidArgumentError(absl::StrCat(
-        "length (how far the front advances) must be finite and > 0, got ", length));
-  absl::StatusOr<integrate::CurveParams> curve_params = FromProto(proto);
-  if (!curve_params.ok()) return curve_params.status();
-  if (curve_params->direction == integrate::Direction::kBoth)
-    return absl::InvalidArgumentError("params.direction must be forward or backward for a surface");
+  if (extent.field.empty())
+    return status::InvalidField(
+        "arc_length", "or integration_time is required: how far the front advances",
+        "arc_length or integration_time is required (how far the front advances)");
+  if (!(std::isfinite(extent.amount) && extent.amount > 0))
+    return status::InvalidField(extent.field,
+                                absl::StrCat("(how far the front advances) must be finite and "
+                                             "> 0, got ",
+                                             extent.amount));
+  ASSIGN_OR_RETURN(integrate::CurveParams curve_params, FromProto(proto));
+  if (curve_params.direction == integrate::Direction::kBoth)
+    return status::InvalidField("params.direction", "must be forward or backward for a surface");
   surface::StreamSurfaceParams params;
-  params.integrator = curve_params->integrator;
-  params.direction = curve_params->direction;
-  const double front_step = proto.step() > 0 ? proto.step() : 0.05;
-  switch (front) {
-    case v1::FRONT_ADVANCE_UNSPECIFIED:
-    case v1::FRONT_ADVANCE_ARC_LENGTH:
-      params.front_advance = surface::FrontAdvance::kArcLength;
-      params.front_step_length = front_step;
-      params.max_length = length;
-      params.integrator.step_unit = integrate::StepUnit::kLength;
-      break;
-    case v1::FRONT_ADVANCE_TIME:
-      params.front_advance = surface::FrontAdvance::kTime;
-      params.front_step_time = front_step;
-      params.max_time = length;
-      break;
-    default:
-      return absl::InvalidArgumentError(absl::StrCat("front_advance has unknown value ", front));
+  params.integrator = curve_params.integrator;
+  params.direction = curve_params.direction;
+  // Fronts are spaced by the step; the sub-steps of a front use the same size and unit.
+  const double front_step = proto.step_size() > 0 ? proto.step_size() : 0.05;
+  if (extent.amount / front_step > double(surface::kMaxFronts))
+    return status::InvalidField(
+        extent.field, absl::StrCat("/ params.step_size = ", extent.amount / front_step,
+                                   " fronts, above the limit of ", surface::kMaxFronts));
+  params.front_advance = extent.advance;
+  if (extent.advance == surface::FrontAdvance::kArcLength) {
+    params.front_step_length = front_step;
+    params.max_length = extent.amount;
+    params.integrator.step_unit = integrate::StepUnit::kLength;
+  } else {
+    params.front_step_time = front_step;
+    params.max_time = extent.amount;
   }
   params.integrator.step_size = front_step;
   params.max_edge_length = curve.Length() / double(curve.Samples() - 1);
-  if (absl::Status s = params.Validate(); !s.ok()) return s;
+  if (absl::Status s = params.Validate(); !s.ok()) return status::WithFieldPrefix(s, "params.");
   return params;
 }
 
@@ -257,16 +285,44 @@ absl::StatusOr<surface::SeedingPatch> PatchFromProto(const v1::ComputeTimeSurfac
   const uint32_t limit = uint32_t(surface::kMaxSeedSamples);
   for (const auto& [value, name] : {std::pair{r.res_p(), "res_p"}, std::pair{r.res_q(), "res_q"}})
     if (value == 1 || value > limit)
-      return absl::InvalidArgumentError(
-          absl::StrCat(name, " must be in [2, ", limit, "] (or 0 for 20), got ", value));
+      return status::InvalidField(
+          name, absl::StrCat("must be in [2, ", limit, "] (or 0 for 20), got ", value));
   patch.origin = *origin;
   patch.edge_p = *edge_p;
   patch.edge_q = *edge_q;
   patch.res_p = r.res_p() == 0 ? 20 : int(r.res_p());
   patch.res_q = r.res_q() == 0 ? 20 : int(r.res_q());
   if (absl::Status s = patch.Validate(); !s.ok())
-    return absl::InvalidArgumentError(absl::StrCat("seeding patch: ", s.message()));
+    return status::InvalidField("edge_q", std::string(s.message()),
+                                absl::StrCat("seeding patch: ", s.message()));
   return patch;
+}
+
+void AddTerminationCounts(const mesh::PolyData& poly, v1::ComputeStreamlinesResponse& response) {
+  std::map<v1::TerminationReason, uint64_t> counts;
+  for (const mesh::DataArray& a : poly.cell_data) {
+    if (a.name != "termination" && a.name != "termination_backward") continue;
+    for (float v : a.values) {
+      const auto t = static_cast<integrate::Termination>(int(v));
+      if (t != integrate::Termination::kNone) ++counts[ToProto(t)];
+    }
+  }
+  for (const auto& [reason, count] : counts) {
+    v1::TerminationCount* t = response.add_terminations();
+    t->set_reason(reason);
+    t->set_count(count);
+  }
+}
+
+void ToProto(const SessionObject& object, v1::ObjectInfo& out) {
+  out.set_name(object.name);
+  out.set_kind(ObjectKindFromName(object.kind));
+  out.set_dataset(object.dataset);
+  out.set_points(uint64_t(object.geometry.NumPoints()));
+  out.set_lines(uint64_t(object.geometry.NumLines()));
+  out.set_triangles(object.geometry.triangles.size());
+  for (const auto& a : object.geometry.point_data) out.add_point_arrays(a.name);
+  out.set_bytes(object.bytes);
 }
 
 }  // namespace clearflow::server

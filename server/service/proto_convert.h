@@ -2,6 +2,7 @@
 // the message can get wrong (finite numbers, counts within limits) and names the field.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "absl/status/statusor.h"
@@ -9,8 +10,10 @@
 #include "common/integrate/integral_curves.h"
 #include "common/field/time_series.h"
 #include "common/math/vec3.h"
+#include "common/mesh/poly_data.h"
 #include "common/surface/seeding.h"
 #include "common/surface/stream_surface.h"
+#include "server/session/session_store.h"
 
 namespace clearflow::server {
 
@@ -55,13 +58,42 @@ struct SeedLine {
 absl::StatusOr<SeedLine> SeedLineFromProto(const v1::Vec3& start, const v1::Vec3& end,
                                            uint32_t seed_points);
 
-// Stream / path surface front parameters: fronts spaced by params.step (0 = 0.05) in the
-// front's unit, up to `length`; target edge = the seeding line's initial spacing.
+// How far a surface's front advances: the request's front_extent oneof.
+struct FrontExtent {
+  surface::FrontAdvance advance = surface::FrontAdvance::kArcLength;
+  double amount = 0.0;  // arc length or integration time
+  std::string field;    // "arc_length" / "integration_time"; empty when the oneof is unset
+};
+// ComputeStreamSurfaceRequest and ComputePathSurfaceRequest share the oneof's shape.
+template <typename Request>
+FrontExtent FrontExtentOf(const Request& request) {
+  switch (request.front_extent_case()) {
+    case Request::kArcLength:
+      return {surface::FrontAdvance::kArcLength, request.arc_length(), "arc_length"};
+    case Request::kIntegrationTime:
+      return {surface::FrontAdvance::kTime, request.integration_time(), "integration_time"};
+    default: return {};
+  }
+}
+
+// Stream / path surface front parameters: fronts spaced by params.step_size (0 = 0.05) in the
+// front's unit, up to the extent; target edge = the seeding line's initial spacing.
+// InvalidArgument naming the field (arc_length, params.direction, ...).
 absl::StatusOr<surface::StreamSurfaceParams> FrontParams(const v1::IntegrationParams& params,
-                                                         v1::FrontAdvance front, double length,
+                                                         const FrontExtent& extent,
                                                          const surface::SeedingCurve& curve);
 
 // The seeding patch of a time-surface request (res 0 = 20), validated.
 absl::StatusOr<surface::SeedingPatch> PatchFromProto(const v1::ComputeTimeSurfacesRequest& r);
+
+// --- results -> responses -------------------------------------------------------------------
+
+// Counts of every curve's termination reasons from the cell arrays TraceStreamlinesToPolyData
+// and TracePathlinesToPolyData write ("termination", "termination_backward"), one entry per
+// reason, in the enum's order.
+void AddTerminationCounts(const mesh::PolyData& poly, v1::ComputeStreamlinesResponse& response);
+
+// What ListObjects and ImportObject say about an object.
+void ToProto(const SessionObject& object, v1::ObjectInfo& out);
 
 }  // namespace clearflow::server

@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "absl/strings/str_cat.h"
+#include "common/status/field_violation.h"
 #include "common/status/status_macros.h"
 #include "server/render/image.h"
 #include "server/service/clearflow_service.h"
@@ -33,10 +34,10 @@ absl::Status ClearFlowServiceImpl::HandleRender(const v1::RenderRequest& request
   ASSIGN_OR_RETURN(const auto size, ImageSize(request.width(), request.height()));
   const auto [width, height] = size;
   if (request.items_size() == 0)
-    return absl::InvalidArgumentError("items must name at least one object to draw");
+    return status::InvalidField("items", "must name at least one object to draw");
   if (request.png_level() > 9)
-    return absl::InvalidArgumentError(
-        absl::StrCat("png_level must be in [0, 9], got ", request.png_level()));
+    return status::InvalidField("png_level",
+                                absl::StrCat("must be in [0, 9], got ", request.png_level()));
 
   RETURN_IF_ERROR(Stage(call, "scene", 0, 0.2));
   ASSIGN_OR_RETURN(render::Scene scene, BuildScene(sessions_, request.session(), request.items()));

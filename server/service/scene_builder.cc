@@ -5,6 +5,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "common/math/curve_frames.h"
+#include "common/status/field_violation.h"
 #include "common/status/status_macros.h"
 #include "common/view/line_widths.h"
 #include "server/render/renderer.h"
@@ -20,8 +21,9 @@ absl::StatusOr<render::ColorMapId> ParseColorMap(const std::string& name, int it
     if (name == n) return id;
     absl::StrAppend(&known, known.empty() ? "" : ", ", std::string(n));
   }
-  return absl::InvalidArgumentError(
-      absl::StrCat("items[", item, "].color_map '", name, "' is unknown; known: ", known));
+  return status::InvalidField(
+      absl::StrCat("items[", item, "].color_map"),
+      absl::StrCat("'", name, "' is unknown; known: ", known));
 }
 
 // One scalar per point: the component for scalars, the magnitude otherwise.
@@ -32,9 +34,12 @@ absl::StatusOr<std::vector<float>> PointScalars(const SessionObject& object,
     std::string known;
     for (const auto& a : object.geometry.point_data)
       absl::StrAppend(&known, known.empty() ? "" : ", ", a.name);
-    return absl::InvalidArgumentError(absl::StrCat("items[", item, "].color_by: object '",
-                                                   object.name, "' has no point array '",
-                                                   array_name, "'; it has: ", known));
+    return status::InvalidField(
+        absl::StrCat("items[", item, "].color_by"),
+        absl::StrCat("names no point array of object '", object.name, "' ('", array_name,
+                     "'); it has: ", known),
+        absl::StrCat("items[", item, "].color_by: object '", object.name,
+                     "' has no point array '", array_name, "'; it has: ", known));
   }
   std::vector<float> out(size_t(object.geometry.NumPoints()));
   const int nc = array->components;
@@ -69,25 +74,33 @@ absl::StatusOr<std::pair<int, int>> ImageSize(uint32_t w, uint32_t h) {
   const int height = h == 0 ? 768 : int(h);
   const int max_side = render::kMaxImageSide;
   if (w > uint32_t(max_side) || h > uint32_t(max_side))
-    return absl::InvalidArgumentError(
-        absl::StrCat("width and height must be in [1, ", max_side, "], got ", width, "x", height));
+    return status::InvalidField(
+        w > uint32_t(max_side) ? "width" : "height",
+        absl::StrCat("must be in [1, ", max_side, "] (0 = ", w > uint32_t(max_side) ? 1024 : 768,
+                     "), got ", w > uint32_t(max_side) ? w : h),
+        absl::StrCat("width and height must be in [1, ", max_side, "], got ", width, "x",
+                     height));
   return std::pair<int, int>(width, height);
 }
 
 absl::StatusOr<render::Scene> BuildScene(SessionStore& sessions, const std::string& session,
                                          const RenderItems& items) {
-  if (items.empty())
-    return absl::InvalidArgumentError("items must name at least one object to draw");
+  if (items.empty()) return status::InvalidField("items", "must name at least one object to draw");
   std::vector<std::shared_ptr<const SessionObject>> objects;
   for (int i = 0; i < items.size(); ++i) {
     const v1::RenderItem& item = items[i];
     auto object = sessions.GetObject(item.object());
-    if (!object.ok())
-      return absl::Status(object.status().code(),
-                          absl::StrCat("items[", i, "].object: ", object.status().message()));
+    if (!object.ok()) {
+      const std::string field = absl::StrCat("items[", i, "].object");
+      const std::string message = absl::StrCat(field, ": ", object.status().message());
+      if (object.status().code() == absl::StatusCode::kInvalidArgument)
+        return status::InvalidField(field, std::string(object.status().message()), message);
+      return absl::Status(object.status().code(), message);
+    }
     if (!session.empty() && item.object().rfind(session + "/", 0) != 0)
-      return absl::InvalidArgumentError(
-          absl::StrCat("items[", i, "].object '", item.object(), "' is not in session ", session));
+      return status::InvalidField(
+          absl::StrCat("items[", i, "].object"),
+          absl::StrCat("'", item.object(), "' is not in session ", session));
     objects.push_back(*object);
   }
 
@@ -107,16 +120,24 @@ absl::StatusOr<render::Scene> BuildScene(SessionStore& sessions, const std::stri
     }
     const double opacity = item.opacity() == 0 ? 1.0 : item.opacity();
     if (!(opacity > 0 && opacity <= 1))
-      return absl::InvalidArgumentError(
-          absl::StrCat("items[", i, "].opacity must be in (0, 1], got ", item.opacity()));
+      return status::InvalidField(absl::StrCat("items[", i, "].opacity"),
+                                  absl::StrCat("must be in (0, 1] (0 = opaque), got ",
+                                               item.opacity()),
+                                  absl::StrCat("items[", i, "].opacity must be in (0, 1], got ",
+                                               item.opacity()));
+    if (!(item.line_width() >= 0 && std::isfinite(item.line_width())))
+      return status::InvalidField(absl::StrCat("items[", i, "].line_width"),
+                                  absl::StrCat("must be finite and >= 0 (0 = automatic), got ",
+                                               item.line_width()));
     render::Coloring coloring;
     coloring.color_map = map;
     if (item.color_size() == 3)
       coloring.flat_color =
           render::Rgba(float(item.color(0)), float(item.color(1)), float(item.color(2)), 1.0f);
     else if (item.color_size() != 0)
-      return absl::InvalidArgumentError(
-          absl::StrCat("items[", i, "].color must have 3 entries (RGB), got ", item.color_size()));
+      return status::InvalidField(
+          absl::StrCat("items[", i, "].color"),
+          absl::StrCat("must have 3 entries (RGB), got ", item.color_size()));
     std::vector<float> scalars;
     if (!item.color_by().empty()) {
       ASSIGN_OR_RETURN(scalars, PointScalars(object, item.color_by(), i));
@@ -128,8 +149,8 @@ absl::StatusOr<render::Scene> BuildScene(SessionStore& sessions, const std::stri
         smin = float(item.range(0));
         smax = float(item.range(1));
       } else if (item.range_size() != 0) {
-        return absl::InvalidArgumentError(
-            absl::StrCat("items[", i, "].range must have 2 entries, got ", item.range_size()));
+        return status::InvalidField(absl::StrCat("items[", i, "].range"),
+                                    absl::StrCat("must have 2 entries, got ", item.range_size()));
       }
       coloring.range_min = smin;
       coloring.range_max = smax;
@@ -158,8 +179,11 @@ absl::StatusOr<render::Scene> BuildScene(SessionStore& sessions, const std::stri
       const v1::LineStyle style = item.line_style();
       if (style != v1::LINE_STYLE_UNSPECIFIED && style != v1::LINE_STYLE_TUBE && style != v1::LINE_STYLE_LINE &&
           style != v1::LINE_STYLE_RIBBON)
-        return absl::InvalidArgumentError(absl::StrCat("items[", i, "].line_style ", int(style),
-                                                       " is not one of TUBE (1), LINE (2), RIBBON (3)"));
+        return status::InvalidField(absl::StrCat("items[", i, "].line_style"),
+                                    absl::StrCat(int(style),
+                                                 " is not one of TUBE (1), LINE (2), RIBBON (3)"),
+                                    absl::StrCat("items[", i, "].line_style ", int(style),
+                                                 " is not one of TUBE (1), LINE (2), RIBBON (3)"));
       const bool ribbon = style == v1::LINE_STYLE_RIBBON, lit_line = style == v1::LINE_STYLE_LINE;
       lines.style = ribbon ? render::LineStyle::kRibbon : lit_line ? render::LineStyle::kLitLine : render::LineStyle::kTube;
       lines.width = item.line_width() > 0 ? float(item.line_width())
@@ -213,7 +237,9 @@ absl::StatusOr<render::Camera> BuildCamera(const v1::Camera& c,
   camera.elevation_deg = float(c.elevation_deg());
   if (!std::isfinite(camera.azimuth_deg) || !std::isfinite(camera.elevation_deg) ||
       std::abs(camera.elevation_deg) >= 90.0f)
-    return absl::InvalidArgumentError(
+    return status::InvalidField(
+        std::isfinite(camera.azimuth_deg) ? "camera.elevation_deg" : "camera.azimuth_deg",
+        std::isfinite(camera.azimuth_deg) ? "must be in (-90, 90)" : "must be finite",
         "camera.azimuth_deg must be finite and camera.elevation_deg in (-90, 90)");
   camera.projection =
       c.orthographic() ? render::Projection::kOrthographic : render::Projection::kPerspective;
@@ -221,7 +247,7 @@ absl::StatusOr<render::Camera> BuildCamera(const v1::Camera& c,
   camera.FitToBounds(blo, bhi, float(width) / float(height));
   const double zoom = c.zoom() == 0 ? 1.0 : c.zoom();
   if (!(zoom > 0 && std::isfinite(zoom)))
-    return absl::InvalidArgumentError(absl::StrCat("camera.zoom must be > 0, got ", c.zoom()));
+    return status::InvalidField("camera.zoom", absl::StrCat("must be > 0, got ", c.zoom()));
   camera.distance /= float(zoom);
   camera.ortho_height /= float(zoom);
   if (c.has_pivot())

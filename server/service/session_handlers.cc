@@ -1,9 +1,15 @@
 // Sessions and their objects: create, get, delete, list, fetch geometry.
+#include <algorithm>
+
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "common/status/field_violation.h"
 #include "common/io/vtp_writer.h"
 #include "common/status/status_macros.h"
 #include "server/service/clearflow_service.h"
 #include "server/service/guarded.h"
+#include "server/service/page_token.h"
+#include "server/service/proto_convert.h"
 
 namespace clearflow::server {
 namespace {
@@ -65,18 +71,20 @@ grpc::Status ClearFlowServiceImpl::ListObjects(grpc::ServerContext* context,
                                                v1::ListObjectsResponse* response) {
   return Serve(context, {"ListObjects", request->session(), ""}, response,
                [&](Call&) -> absl::Status {
+    ASSIGN_OR_RETURN(const int page_size, PageSize(request->page_size()));
+    const std::string list = absl::StrCat("objects:", request->session());
+    ASSIGN_OR_RETURN(const std::string after, DecodePageToken(request->page_token(), list));
+    uint64_t last = 0;  // the ordinal of the previous page's last object
+    if (!after.empty() && !absl::SimpleAtoi(after, &last))
+      return status::InvalidField("page_token", "is not a next_page_token of this session");
     ASSIGN_OR_RETURN(auto objects, sessions_.ListObjects(request->session()));
-    for (const auto& o : objects) {
-      v1::ObjectInfo* info = response->add_objects();
-      info->set_name(o->name);
-      info->set_kind(o->kind);
-      info->set_dataset(o->dataset);
-      info->set_points(uint64_t(o->geometry.NumPoints()));
-      info->set_lines(uint64_t(o->geometry.NumLines()));
-      info->set_triangles(o->geometry.triangles.size());
-      for (const auto& a : o->geometry.point_data) info->add_point_arrays(a.name);
-      info->set_bytes(o->bytes);
-    }
+    // Ordinals, not positions: objects deleted between pages shift nothing.
+    auto it = std::upper_bound(objects.begin(), objects.end(), last,
+                               [](uint64_t n, const auto& o) { return n < o->ordinal; });
+    for (int n = 0; it != objects.end() && n < page_size; ++it, ++n)
+      ToProto(**it, *response->add_objects());
+    if (it != objects.end())  // the page is full (page_size >= 1), so it - 1 is on it
+      response->set_next_page_token(EncodePageToken(list, absl::StrCat((*(it - 1))->ordinal)));
     return absl::OkStatus();
   });
 }

@@ -1,5 +1,7 @@
 // absl::Status -> grpc::Status in one place. absl and gRPC share the google.rpc.Code numbers,
-// so the conversion is a cast plus the message.
+// so the code is a cast and the message is kept; the field and quota violations a status
+// carries (common/status/field_violation.h) become google.rpc.BadRequest / QuotaFailure
+// details of a google.rpc.Status, which gRPC sends in the `grpc-status-details-bin` trailer.
 #pragma once
 
 #include <grpcpp/support/status.h>
@@ -8,9 +10,6 @@
 
 namespace clearflow::server {
 
-inline grpc::Status ToGrpcStatus(const absl::Status& status) {
-  if (status.ok()) return grpc::Status::OK;
-  return grpc::Status(static_cast<grpc::StatusCode>(status.code()), std::string(status.message()));
-}
+grpc::Status ToGrpcStatus(const absl::Status& status);
 
 }  // namespace clearflow::server

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "common/status/field_violation.h"
 #include "common/status/status_macros.h"
 #include "common/view/view_sphere.h"
 #include "common/visibility/view_figures.h"
@@ -29,7 +30,7 @@ constexpr uint32_t kMaxViews = 1024;
 // Rays of one request (views x width x height): ~2^30, a few minutes on two cores.
 constexpr uint64_t kMaxPixelsPerRequest = uint64_t{1} << 30;
 
-// VisibilityCamera -> Render's Camera (visibility.proto cannot import it).
+// VisibilityCamera -> Render's Camera (the same fields; the pivot as a list).
 absl::StatusOr<v1::Camera> ToRenderCamera(const v1::VisibilityCamera& c) {
   v1::Camera camera;
   camera.set_azimuth_deg(c.azimuth_deg());
@@ -39,13 +40,13 @@ absl::StatusOr<v1::Camera> ToRenderCamera(const v1::VisibilityCamera& c) {
   if (c.pivot_size() == 3) {
     for (int k = 0; k < 3; ++k)
       if (!std::isfinite(c.pivot(k)))
-        return absl::InvalidArgumentError(absl::StrCat("camera.pivot[", k, "] is not finite"));
+        return status::InvalidField(absl::StrCat("camera.pivot[", k, "]"), "is not finite");
     camera.mutable_pivot()->set_x(c.pivot(0));
     camera.mutable_pivot()->set_y(c.pivot(1));
     camera.mutable_pivot()->set_z(c.pivot(2));
   } else if (c.pivot_size() != 0) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("camera.pivot must have 3 entries (x, y, z) or none, got ", c.pivot_size()));
+    return status::InvalidField(
+        "camera.pivot", absl::StrCat("must have 3 entries (x, y, z) or none, got ", c.pivot_size()));
   }
   return camera;
 }
@@ -87,24 +88,30 @@ absl::Status ClearFlowServiceImpl::HandleVisibility(const v1::ComputeVisibilityR
   ASSIGN_OR_RETURN(const auto size, ImageSize(request.width(), request.height()));
   const auto [width, height] = size;
   if (request.items_size() == 0)
-    return absl::InvalidArgumentError("items must name at least one object");
+    return status::InvalidField("items", "must name at least one object");
   const uint32_t views = request.has_views() ? request.views() : 1;
   if (request.has_views() && (views < 1 || views > kMaxViews))
-    return absl::InvalidArgumentError(
-        absl::StrCat("views must be in [1, ", kMaxViews, "], got ", request.views()));
+    return status::InvalidField("views",
+                                absl::StrCat("must be in [1, ", kMaxViews, "], got ", request.views()));
   const uint64_t pixels = uint64_t(views) * uint64_t(width) * uint64_t(height);
   if (pixels > kMaxPixelsPerRequest)
-    return absl::InvalidArgumentError(absl::StrCat("views x width x height = ", views, " x ", width, " x ",
-                                                   height, " = ", pixels, " pixels, above the limit of ",
-                                                   kMaxPixelsPerRequest, " per request"));
+    return status::InvalidField(request.has_views() ? "views" : "width",
+                                absl::StrCat("x width x height = ", pixels,
+                                             " pixels, above the limit of ", kMaxPixelsPerRequest,
+                                             " per request"),
+                                absl::StrCat("views x width x height = ", views, " x ", width, " x ",
+                                             height, " = ", pixels, " pixels, above the limit of ",
+                                             kMaxPixelsPerRequest, " per request"));
   const v1::VisibilityCurves curves = request.curves();
   if (curves != v1::VISIBILITY_CURVES_UNSPECIFIED && curves != v1::VISIBILITY_CURVES_TUBES &&
       curves != v1::VISIBILITY_CURVES_SKIP)
-    return absl::InvalidArgumentError(
-        absl::StrCat("curves ", int(curves), " is not one of TUBES (1), SKIP (2)"));
+    return status::InvalidField("curves",
+                                absl::StrCat(int(curves), " is not one of TUBES (1), SKIP (2)"),
+                                absl::StrCat("curves ", int(curves), " is not one of TUBES (1), SKIP (2)"));
   if (!(std::isfinite(request.line_width()) && request.line_width() >= 0))
-    return absl::InvalidArgumentError(
-        absl::StrCat("line_width must be finite and >= 0 (0 = automatic), got ", request.line_width()));
+    return status::InvalidField(
+        "line_width",
+        absl::StrCat("must be finite and >= 0 (0 = automatic), got ", request.line_width()));
   ASSIGN_OR_RETURN(v1::Camera camera_request, ToRenderCamera(request.camera()));
 
   // The objects, as BuildScene looks them up (same messages).
@@ -114,11 +121,16 @@ absl::Status ClearFlowServiceImpl::HandleVisibility(const v1::ComputeVisibilityR
   for (int i = 0; i < request.items_size(); ++i) {
     const std::string& name = request.items(i);
     auto object = sessions_.GetObject(name);
-    if (!object.ok())
-      return absl::Status(object.status().code(), absl::StrCat("items[", i, "]: ", object.status().message()));
+    const std::string field = absl::StrCat("items[", i, "]");
+    if (!object.ok()) {
+      const std::string message = absl::StrCat(field, ": ", object.status().message());
+      if (object.status().code() == absl::StatusCode::kInvalidArgument)
+        return status::InvalidField(field, std::string(object.status().message()), message);
+      return absl::Status(object.status().code(), message);
+    }
     if (!request.session().empty() && name.rfind(request.session() + "/", 0) != 0)
-      return absl::InvalidArgumentError(
-          absl::StrCat("items[", i, "] '", name, "' is not in session ", request.session()));
+      return status::InvalidField(field, absl::StrCat("'", name, "' is not in session ", request.session()),
+                                  absl::StrCat(field, " '", name, "' is not in session ", request.session()));
     objects.push_back(*object);
     items.push_back({name, &(*object)->geometry});
     names.push_back(name);

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "absl/strings/str_cat.h"
+#include "common/status/field_violation.h"
 
 namespace clearflow::server {
 namespace {
@@ -67,7 +68,8 @@ absl::Status WorkerPool::Run(std::string_view strand_key, const std::function<vo
   // racing callers cannot both take the last place.
   if (queued_.fetch_add(1) >= options_.max_queued) {
     queued_.fetch_sub(1);
-    return absl::ResourceExhaustedError(
+    return status::QuotaExceeded(
+        "--max-queued",
         absl::StrCat("the server is busy: ", options_.max_queued,
                      " jobs already wait for a worker (--max-queued ", options_.max_queued,
                      ", --workers ", workers_, "); retry later"));

@@ -1,10 +1,12 @@
 #include "server/session/session_store.h"
 
+#include <algorithm>
 #include <cinttypes>
 #include <cstdio>
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "common/status/field_violation.h"
 
 namespace clearflow::server {
 namespace {
@@ -38,13 +40,14 @@ SessionInfo SessionStore::InfoOf(const Session& s) {
 
 absl::StatusOr<SessionInfo> SessionStore::Create(std::chrono::seconds ttl) {
   if (ttl.count() < 0 || ttl > options_.max_ttl)
-    return absl::InvalidArgumentError(absl::StrCat("ttl_seconds must be in [0, ",
-                                                   options_.max_ttl.count(), "], got ",
-                                                   ttl.count()));
+    return status::InvalidField("ttl_seconds", absl::StrCat("must be in [0, ",
+                                                            options_.max_ttl.count(), "], got ",
+                                                            ttl.count()));
   if (ttl.count() == 0) ttl = options_.default_ttl;
   std::lock_guard<std::mutex> lock(mutex_);
   if (sessions_.size() >= options_.max_sessions)
-    return absl::ResourceExhaustedError(
+    return status::QuotaExceeded(
+        "--max-sessions",
         absl::StrCat("the server holds the maximum of ", options_.max_sessions,
                      " sessions (--max-sessions); delete one or wait for idle ones to expire"));
   char id[33];
@@ -93,18 +96,20 @@ absl::StatusOr<std::string> SessionStore::AddObject(absl::string_view session, s
   if (!found.ok()) return found.status();
   Session& s = **found;
   if (s.objects.size() >= options_.max_objects_per_session)
-    return absl::ResourceExhaustedError(absl::StrCat(
-        "session holds the maximum of ", options_.max_objects_per_session, " objects"));
+    return status::QuotaExceeded(
+        "objects per session", absl::StrCat("session holds the maximum of ",
+                                            options_.max_objects_per_session, " objects"));
   if (s.bytes + bytes > options_.per_session_bytes)
-    return absl::ResourceExhaustedError(absl::StrCat(
+    return status::QuotaExceeded("--session-mb", absl::StrCat(
         "object of ", bytes, " bytes does not fit the session budget of ",
         options_.per_session_bytes, " bytes (--session-mb; ", s.bytes, " in use); delete objects first"));
   if (total_bytes_ + bytes > options_.total_bytes)
-    return absl::ResourceExhaustedError(absl::StrCat(
+    return status::QuotaExceeded("--sessions-mb", absl::StrCat(
         "object of ", bytes, " bytes does not fit the budget of all sessions together of ",
         options_.total_bytes, " bytes (--sessions-mb; ", total_bytes_, " in use)"));
   auto object = std::make_shared<SessionObject>();
-  object->name = absl::StrCat(s.name, kObjectsInfix, s.next_object++);
+  object->ordinal = s.next_object++;
+  object->name = absl::StrCat(s.name, kObjectsInfix, object->ordinal);
   object->kind = std::move(kind);
   object->dataset = std::move(dataset);
   object->geometry = std::move(geometry);
@@ -120,8 +125,10 @@ absl::StatusOr<std::pair<SessionStore::Session*, SessionStore::ObjectMap::iterat
 SessionStore::FindObjectLocked(absl::string_view object) {
   const std::string session = SessionOfObject(object);
   if (session.empty())
-    return absl::InvalidArgumentError(absl::StrCat(
-        "object name '", object, "' must look like sessions/{session}/objects/{object}"));
+    return status::InvalidField(
+        "name", "must look like sessions/{session}/objects/{object}",
+        absl::StrCat("object name '", object,
+                     "' must look like sessions/{session}/objects/{object}"));
   auto s = FindLocked(session);
   if (!s.ok()) return s.status();
   auto it = (*s)->objects.find(object);
@@ -145,6 +152,10 @@ absl::StatusOr<std::vector<std::shared_ptr<const SessionObject>>> SessionStore::
   if (!s.ok()) return s.status();
   std::vector<std::shared_ptr<const SessionObject>> out;
   for (const auto& [name, object] : (*s)->objects) out.push_back(object);
+  // The map orders names as strings ("objects/10" before "objects/2"); clients page in the
+  // order the objects were made.
+  std::sort(out.begin(), out.end(),
+            [](const auto& a, const auto& b) { return a->ordinal < b->ordinal; });
   return out;
 }
 

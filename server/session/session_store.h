@@ -20,7 +20,8 @@
 namespace clearflow::server {
 
 struct SessionObject {
-  std::string name;     // sessions/{session}/objects/{object}
+  std::string name;     // sessions/{session}/objects/{ordinal}
+  uint64_t ordinal = 0;  // 1, 2, ... in the order the session's objects were made
   std::string kind;     // "streamlines", "stream_surface", ...
   std::string dataset;  // what it was computed from
   mesh::PolyData geometry;
@@ -58,6 +59,7 @@ class SessionStore {
   absl::StatusOr<std::string> AddObject(absl::string_view session, std::string kind,
                                         std::string dataset, mesh::PolyData geometry);
   absl::StatusOr<std::shared_ptr<const SessionObject>> GetObject(absl::string_view object);
+  // The session's objects in the order they were made.
   absl::StatusOr<std::vector<std::shared_ptr<const SessionObject>>> ListObjects(
       absl::string_view session);
   absl::Status DeleteObject(absl::string_view object);

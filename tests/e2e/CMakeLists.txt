@@ -72,3 +72,11 @@ clearflow_add_test(clearflow_data_root_e2e_tests
   LABEL e2e)
 target_include_directories(clearflow_data_root_e2e_tests PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(clearflow_data_root_e2e_tests clearflow-server clearflow)
+
+# ListDatasets / ListObjects pages over a data root of 10,000 files (a server of its own).
+clearflow_add_test(clearflow_pagination_e2e_tests
+  SOURCES server_process.cc pagination_e2e_test.cc
+  LIBS gRPC::grpc++ nlohmann_json::nlohmann_json clearflow::client
+  LABEL e2e)
+target_include_directories(clearflow_pagination_e2e_tests PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(clearflow_pagination_e2e_tests clearflow-server clearflow)

@@ -150,7 +150,7 @@ v1::LiveObject Rake(uint32_t count, uint32_t max_steps, double step = 0.01) {
   live.set_id("rake");
   v1::ComputeStreamlinesRequest* r = live.mutable_streamlines();
   r->set_dataset("builtin/abc");
-  r->mutable_params()->set_step(step);
+  r->mutable_params()->set_step_size(step);
   r->mutable_params()->set_max_steps(max_steps);
   v1::SeedRake* rake = live.mutable_rake();
   rake->mutable_start()->set_x(0.5), rake->mutable_start()->set_y(0.7);
@@ -187,7 +187,7 @@ v1::LiveObject Surface(uint32_t points, double length) {
   r->mutable_seed_end()->set_x(4), r->mutable_seed_end()->set_y(4);
   r->mutable_seed_end()->set_z(1);
   r->set_seed_points(points);
-  r->set_length(length);
+  r->set_arc_length(length);
   return live;
 }
 

@@ -44,7 +44,7 @@ class InteractiveE2eTest : public SessionFixture<InteractiveE2eTest> {
       v1::Vec3* seed = request.add_seeds();
       seed->set_x(x), seed->set_y(y), seed->set_z(z);
     }
-    request.mutable_params()->set_step(0.05);
+    request.mutable_params()->set_step_size(0.05);
     request.set_session(session_);
     auto lines = client_->ComputeStreamlines(request);
     ASSERT_TRUE(lines.ok()) << lines.status();
@@ -364,7 +364,7 @@ TEST_F(InteractiveE2eTest, ImportedVtpIsAnObjectThatRenders) {
   ASSERT_TRUE(vtp.ok()) << vtp.status();
   auto info = client_->ImportObject(session_, *vtp, "copy.vtp");
   ASSERT_TRUE(info.ok()) << info.status();
-  EXPECT_EQ(info->kind(), "imported");
+  EXPECT_EQ(info->kind(), v1::OBJECT_KIND_IMPORTED);
   EXPECT_EQ(info->lines(), 2u);
   EXPECT_EQ(info->name().rfind(session_ + "/objects/", 0), 0u);
   v1::RenderRequest render;

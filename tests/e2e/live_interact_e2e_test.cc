@@ -52,7 +52,7 @@ class LiveInteractE2eTest : public SessionFixture<LiveInteractE2eTest> {
     live.set_id("rake");
     v1::ComputeStreamlinesRequest* r = live.mutable_streamlines();
     r->set_dataset("builtin/abc");
-    r->mutable_params()->set_step(0.05);
+    r->mutable_params()->set_step_size(0.05);
     r->mutable_params()->set_max_steps(200);
     v1::SeedRake* rake = live.mutable_rake();
     rake->mutable_start()->set_x(x), rake->mutable_start()->set_y(y);
@@ -155,7 +155,7 @@ TEST_F(LiveInteractE2eTest, BadLiveObjectsEndTheStreamNamingTheField) {
   {
     auto stream = client_->Interact();
     v1::LiveObject bad = Rake(1, 1, 1, 4);
-    bad.mutable_streamlines()->mutable_params()->set_step(-1);
+    bad.mutable_streamlines()->mutable_params()->set_step_size(-1);
     stream->Write(Request(1, bad, true));
     v1::Frame frame;
     EXPECT_FALSE(stream->Read(&frame));

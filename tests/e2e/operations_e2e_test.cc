@@ -42,7 +42,7 @@ v1::ComputeStreamlinesRequest LongStreamlines(const std::string& session) {
     seed->set_y(0.5 + 5.0 * ((i * 91) % 997) / 997.0);
     seed->set_z(0.5 + 5.0 * ((i * 53) % 991) / 991.0);
   }
-  request.mutable_params()->set_step(0.01);
+  request.mutable_params()->set_step_size(0.01);
   request.mutable_params()->set_max_steps(300);
   request.mutable_params()->set_direction(v1::DIRECTION_FORWARD);
   return request;
@@ -99,7 +99,7 @@ class OperationsE2eTest : public CliSuite {
   }
   static bool WaitRunning(const std::string& id) {
     return WaitFor(id, [](const v1::OperationProgress& p) {
-      return !p.done() && p.stage() != "queued" && p.fraction() > 0.1;
+      return !p.done() && p.stage() != v1::OPERATION_STAGE_QUEUED && p.fraction() > 0.1;
     });
   }
   // The final state of a finished request, as WatchOperation reports it.
@@ -260,7 +260,7 @@ TEST_F(OperationsE2eTest, FullQueueAnswersResourceExhausted) {
     return b.ComputeAttributeStats("builtin/saddle", "q", 0).status();
   });
   ASSERT_TRUE(WaitFor("queue-b", [](const v1::OperationProgress& p) {
-    return p.stage() == "queued";
+    return p.stage() == v1::OPERATION_STAGE_QUEUED;
   }));
   // ...so a third call is turned away at once, naming the limit.
   client::ClearFlowClient c(server_->address(), 10s);
@@ -294,11 +294,11 @@ TEST_F(OperationsE2eTest, LiveRecomputationWaitsForTheSessionsEarlierCall) {
   // 1.5 s here, and the live frame then rightly followed it. The same lines in 3.3x the steps
   // (99M points, under the 100M a request may hold).
   v1::ComputeStreamlinesRequest longer = LongStreamlines(session);
-  longer.mutable_params()->set_step(0.003);
+  longer.mutable_params()->set_step_size(0.003);
   longer.mutable_params()->set_max_steps(990);
   auto long_job = std::async(std::launch::async, [&] { return a.ComputeStreamlines(longer).status(); });
   ASSERT_TRUE(WaitFor("strand-a", [](const v1::OperationProgress& p) {
-    return !p.done() && p.stage() != "queued" && p.fraction() > 0;  // running: holds the session's strand
+    return !p.done() && p.stage() != v1::OPERATION_STAGE_QUEUED && p.fraction() > 0;  // running: holds the session's strand
   }));
   v1::InteractRequest request;
   request.set_request_id(7);
@@ -308,7 +308,7 @@ TEST_F(OperationsE2eTest, LiveRecomputationWaitsForTheSessionsEarlierCall) {
   v1::LiveObject* live = request.add_live();
   live->set_id("rake");
   live->mutable_streamlines()->set_dataset("builtin/abc");
-  live->mutable_streamlines()->mutable_params()->set_step(0.05);
+  live->mutable_streamlines()->mutable_params()->set_step_size(0.05);
   live->mutable_streamlines()->mutable_params()->set_max_steps(50);
   live->mutable_rake()->mutable_start()->set_x(1);
   live->mutable_rake()->mutable_end()->set_x(4);

@@ -59,8 +59,9 @@ class ClientTestBase(unittest.TestCase):
     def path(self, name):
         return os.path.join(self.tmp.name, name)
 
-    def assertError(self, code, *fragments):
-        """Context manager: the block raises ClearFlowError with code, message naming all."""
+    def assertError(self, code, *fragments, field=None):
+        """Context manager: the block raises ClearFlowError with code, message naming all
+        fragments, and (when given) a field violation at the path `field`."""
         test = self
 
         class Check:
@@ -77,6 +78,8 @@ class ClientTestBase(unittest.TestCase):
                 test.assertEqual(e.code, code, e.message)
                 for fragment in fragments:
                     test.assertIn(fragment, e.message)
+                if field is not None:
+                    test.assertIn(field, e.fields, e.field_violations)
                 return handled
         return Check()
 
@@ -94,6 +97,26 @@ class DatasetCallsTest(ClientTestBase):
         names = {d.name for d in self.client.datasets()}
         self.assertIn("builtin/abc", names)
         self.assertIn("builtin/burgers", names)
+
+    def test_datasets_follow_the_pages(self):
+        from clearflow import client as client_module
+        from clearflow.v1 import clearflow_service_pb2 as pb
+        everything = self.client.datasets()
+        self.assertGreater(len(everything), 5)
+        self.assertIn(everything[0].format, ("builtin", "vtk-legacy", "vti", "pvd", "nrrd"))
+        saved = client_module._LARGEST_PAGE
+        client_module._LARGEST_PAGE = 2  # pages of 2: the same list from several calls
+        try:
+            self.assertEqual(self.client.datasets(), everything)
+        finally:
+            client_module._LARGEST_PAGE = saved
+        first = self.client._call("ListDatasets", pb.ListDatasetsRequest(page_size=2))
+        self.assertEqual(len(first.datasets), 2)
+        self.assertTrue(first.next_page_token)
+        with self.assertError(Code.INVALID_ARGUMENT, "1000", field="page_size"):
+            self.client._call("ListDatasets", pb.ListDatasetsRequest(page_size=5000))
+        with self.assertError(Code.INVALID_ARGUMENT, field="page_token"):
+            self.client._call("ListDatasets", pb.ListDatasetsRequest(page_token="garbage"))
 
     def test_describe_builtin_saddle(self):
         d = self.client.describe(SADDLE)
@@ -175,14 +198,21 @@ class IntegralCallsTest(ClientTestBase):
         self.assertLessEqual(capped.num_points, 3 * (5 + 1))
 
     def test_streamlines_errors_name_the_field(self):
-        with self.assertError(Code.INVALID_ARGUMENT, "params.step"):
+        with self.assertError(Code.INVALID_ARGUMENT, field="params.step_size"):
             self.client.streamlines(SADDLE, SEEDS, step=-1.0)
-        with self.assertError(Code.INVALID_ARGUMENT, "params.integrator", "rk45"):
+        with self.assertError(Code.INVALID_ARGUMENT, "params.integrator", "rk45",
+                              field="params.integrator"):
             self.client.streamlines(SADDLE, SEEDS, integrator="euler")
-        with self.assertError(Code.INVALID_ARGUMENT, "seeds[1]"):
+        with self.assertError(Code.INVALID_ARGUMENT, field="seeds[1]"):
             self.client.streamlines(SADDLE, [(0, 0, 0), (1, 2)])
-        with self.assertError(Code.INVALID_ARGUMENT, "seeds"):
+        with self.assertError(Code.INVALID_ARGUMENT, field="seeds"):
             self.client.streamlines(SADDLE, [])
+        with self.assertError(Code.INVALID_ARGUMENT, field="seeds[1].y"):
+            self.client.streamlines(SADDLE, [(0, 0, 0), (1, float("nan"), 0)])
+        with self.assertError(Code.INVALID_ARGUMENT, field="params.max_steps") as error:
+            self.client.streamlines(SADDLE, SEEDS, max_steps=2_000_000)
+        description = error.ctx.exception.field_violations[0].description
+        self.assertIn("1000000", description, "the description names the limit")
         with self.assertError(Code.NOT_FOUND):
             self.client.streamlines("builtin/no_such_flow", SEEDS)
 
@@ -200,12 +230,15 @@ class IntegralCallsTest(ClientTestBase):
         self.assertGreater(longer.area, r.area)  # the front only advances
 
     def test_stream_surface_errors_name_the_field(self):
-        with self.assertError(Code.INVALID_ARGUMENT, "length"):
+        with self.assertError(Code.INVALID_ARGUMENT, "length", field="arc_length"):
             self.client.stream_surface(SADDLE, (-0.5, 0.1, 0), (0.5, 0.1, 0), length=0.0)
-        with self.assertError(Code.INVALID_ARGUMENT, "params.direction"):
+        with self.assertError(Code.INVALID_ARGUMENT, field="integration_time"):
+            self.client.stream_surface(SADDLE, (-0.5, 0.1, 0), (0.5, 0.1, 0), length=-1.0,
+                                       front="time")
+        with self.assertError(Code.INVALID_ARGUMENT, field="params.direction"):
             self.client.stream_surface(SADDLE, (-0.5, 0.1, 0), (0.5, 0.1, 0), length=1.0,
                                        direction="both")
-        with self.assertError(Code.INVALID_ARGUMENT, "front_advance"):
+        with self.assertError(Code.INVALID_ARGUMENT, "arc_length, time", field="front"):
             self.client.stream_surface(SADDLE, (-0.5, 0.1, 0), (0.5, 0.1, 0), length=1.0,
                                        front="isochrone")
 
@@ -233,6 +266,17 @@ class SessionCallsTest(ClientTestBase):
             self.assertEqual(data, direct.vtp)
             s.delete(lines.object)
             self.assertEqual(s.objects(), [])
+            from clearflow import client as client_module
+            made = [s.streamlines(SADDLE, SEEDS, step=0.05, keep_geometry=False).object
+                    for _ in range(3)]
+            saved = client_module._LARGEST_PAGE
+            client_module._LARGEST_PAGE = 2  # two pages, oldest first
+            try:
+                self.assertEqual([o.name for o in s.objects()], made)
+            finally:
+                client_module._LARGEST_PAGE = saved
+            for name in made:
+                s.delete(name)
             with self.assertError(Code.NOT_FOUND, "not found"):
                 s.fetch(lines.object)
             with self.assertError(Code.NOT_FOUND):
@@ -242,11 +286,12 @@ class SessionCallsTest(ClientTestBase):
         s.close()  # already deleted: no error
 
     def test_bad_session_arguments(self):
-        with self.assertError(Code.INVALID_ARGUMENT, "ttl_seconds"):
+        with self.assertError(Code.INVALID_ARGUMENT, field="ttl_seconds"):
             self.client.session(ttl_seconds=10 ** 9)
         with self.assertError(Code.NOT_FOUND):
             self.client.streamlines(SADDLE, SEEDS, session="sessions/0123456789abcdef")
-        with self.assertError(Code.INVALID_ARGUMENT, "sessions/{session}/objects/{object}"):
+        with self.assertError(Code.INVALID_ARGUMENT, "sessions/{session}/objects/{object}",
+                              field="name"):
             with self.client.session() as s:
                 s.fetch("not-an-object-name")
 
@@ -275,7 +320,8 @@ class SessionCallsTest(ClientTestBase):
             self.assertEqual(sorted(o.name for o in b.objects()), sorted(names["b"]))
             self.render_or_skip(a, [names["a"][0]], width=16, height=16)  # renderer present?
             # a's object drawn in b is refused without rendering anything.
-            with self.assertError(Code.INVALID_ARGUMENT, "not in session"):
+            with self.assertError(Code.INVALID_ARGUMENT, "not in session",
+                                  field="items[0].object"):
                 b.render([names["a"][0]], width=32, height=32)
             b.close()
             self.assertEqual(len(a.objects()), 2)  # deleting b leaves a alone
@@ -349,16 +395,16 @@ class RenderCallsTest(ClientTestBase):
         from clearflow.v1 import clearflow_service_pb2 as pb
         request = pb.RenderRequest(session=self.session.name, width=16, height=16,
                                    items=[pb.RenderItem(object=self.lines.object, line_style=7)])
-        with self.assertError(Code.INVALID_ARGUMENT, "items[0].line_style", "RIBBON"):
+        with self.assertError(Code.INVALID_ARGUMENT, "RIBBON", field="items[0].line_style"):
             self.client._call("Render", request)
 
     def test_render_errors_name_the_field(self):
         self.render_or_skip(self.session, self.lines, width=16, height=16)  # renderer present?
-        with self.assertError(Code.INVALID_ARGUMENT, "items[0].color_map", "YlGnBu"):
+        with self.assertError(Code.INVALID_ARGUMENT, "YlGnBu", field="items[0].color_map"):
             self.session.render([RenderItem(self.lines.object, "speed", "Rainbow")])
-        with self.assertError(Code.INVALID_ARGUMENT, "items[1].color_by"):
+        with self.assertError(Code.INVALID_ARGUMENT, field="items[1].color_by"):
             self.session.render([self.lines, RenderItem(self.surface.object, color_by="nope")])
-        with self.assertError(Code.INVALID_ARGUMENT, "8192"):
+        with self.assertError(Code.INVALID_ARGUMENT, "8192", field="width"):
             self.session.render(self.lines, width=100000)
         with self.assertError(Code.INVALID_ARGUMENT, "items[0].opacity"):
             self.session.render(RenderItem(self.lines.object, opacity=0.0))
@@ -366,6 +412,8 @@ class RenderCallsTest(ClientTestBase):
             self.session.render({"object": self.lines.object, "colour": "red"})
         with self.assertError(Code.NOT_FOUND, "items[0].object"):
             self.session.render(self.session.name + "/objects/999")
+        with self.assertError(Code.INVALID_ARGUMENT, field="items[1].line_width"):
+            self.session.render([self.lines, RenderItem(self.lines.object, line_width=-2.0)])
 
     def test_interact_frames_answer_requests(self):
         sizes = [(64, 48), (0, 0), (0, 0), (80, 60)]  # 0 = unchanged

@@ -76,9 +76,11 @@ class FamilyTest(unittest.TestCase):
             self.client.timelines(GYRE, (0.1, 0.5, 0.01), (1.9, 0.5, 0.01), [2, 1])
         self.assertEqual(e.exception.code, Code.INVALID_ARGUMENT)
         self.assertIn("output_times must increase", e.exception.message)
+        self.assertEqual(e.exception.fields, ["output_times[1]"])
         with self.assertRaises(clearflow.ClearFlowError) as e:
             self.client.pathlines(GYRE, [(0.5, 0.5, 0.01)], seed_time=42)
-        self.assertIn("seed_time", e.exception.message)
+        self.assertEqual(e.exception.fields, ["seed_time"])
+        self.assertIn("[0, 10]", e.exception.field_violations[0].description)
 
     def test_live_parameter_change_recomputes(self):
         with self.client.session() as s:

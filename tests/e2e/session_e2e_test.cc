@@ -179,7 +179,7 @@ TEST_F(SessionLimitsE2eTest, SessionCountAndMemoryBudgetsNameTheirFlags) {
     v1::Vec3* seed = request.add_seeds();
     seed->set_x(1 + 0.2 * i), seed->set_y(2), seed->set_z(3);
   }
-  request.mutable_params()->set_step(0.05);
+  request.mutable_params()->set_step_size(0.05);
   request.mutable_params()->set_max_steps(200);
   // Fill session a until its own budget refuses...
   request.set_session(a->name());
@@ -215,7 +215,7 @@ TEST_F(StreamLimitE2eTest, OneStreamTooManyIsRefusedNamingTheFlag) {
   lines.set_session(session->name());
   v1::Vec3* seed = lines.add_seeds();
   seed->set_x(0.1), seed->set_y(0.2), seed->set_z(0.3);
-  lines.mutable_params()->set_step(0.05);
+  lines.mutable_params()->set_step_size(0.05);
   auto object = c.ComputeStreamlines(lines);
   ASSERT_TRUE(object.ok()) << object.status();
   v1::InteractRequest first;

@@ -1,7 +1,8 @@
 // proto_convert: request messages -> typed parameters. What goes in comes out (seed
 // coordinates, explicit times, the ends of a start/end/count list, a seeding line's end
 // points), zero fields take the documented defaults, and every bad value is refused with
-// INVALID_ARGUMENT whose message names the field path and the limit. (Not here: the kMaxSeeds
+// INVALID_ARGUMENT carrying a field violation at the field's path (what clients point at; the
+// message says the same in English, and some checks below read it for the limit). (Not here: the kMaxSeeds
 // limit; 10 million seed messages would take a gigabyte.)
 #include "server/service/proto_convert.h"
 
@@ -10,6 +11,8 @@
 #include <cmath>
 #include <limits>
 #include <string>
+
+#include "common/status/field_violation.h"
 
 namespace clearflow::server {
 namespace {
@@ -31,15 +34,26 @@ void ExpectError(const absl::Status& s, absl::StatusCode code,
     EXPECT_NE(s.message().find(part), std::string::npos) << "'" << part << "' not in: " << s;
 }
 
+// The status is INVALID_ARGUMENT and its (first) field violation names `field`.
+void ExpectViolation(const absl::Status& s, const std::string& field) {
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument) << s;
+  const std::vector<status::FieldViolation> violations = status::FieldViolationsOf(s);
+  ASSERT_EQ(violations.size(), 1u) << s;
+  EXPECT_EQ(violations[0].field, field) << s;
+  EXPECT_FALSE(violations[0].description.empty()) << s;
+}
+
 TEST(ProtoConvertTest, Vec3KeepsItsCoordinatesAndNamesTheFieldWhenNotFinite) {
   auto p = FromProto(V(1.25, -3.5, 1e-300), "seed_start");
   ASSERT_TRUE(p.ok()) << p.status();
   EXPECT_EQ(p->x(), 1.25);
   EXPECT_EQ(p->y(), -3.5);
   EXPECT_EQ(p->z(), 1e-300);
-  for (const v1::Vec3& bad : {V(kNaN, 0, 0), V(0, kInf, 0), V(0, 0, -kInf)})
-    ExpectError(FromProto(bad, "seeds[3]").status(), absl::StatusCode::kInvalidArgument,
-                {"seeds[3]", "finite"});
+  ExpectViolation(FromProto(V(kNaN, 0, 0), "seeds[3]").status(), "seeds[3].x");
+  ExpectViolation(FromProto(V(0, kInf, 0), "seeds[3]").status(), "seeds[3].y");
+  ExpectViolation(FromProto(V(0, 0, -kInf), "seeds[3]").status(), "seeds[3].z");
+  ExpectError(FromProto(V(kNaN, 0, 0), "seeds[3]").status(), absl::StatusCode::kInvalidArgument,
+              {"seeds[3]", "finite"});
 }
 
 TEST(ProtoConvertTest, ZeroIntegrationParamsAreTheDefaults) {
@@ -61,15 +75,15 @@ TEST(ProtoConvertTest, IntegrationParamsArePassedThrough) {
   in.set_integrator(v1::INTEGRATOR_RK45);
   in.set_step_unit(v1::STEP_UNIT_LENGTH);
   in.set_direction(v1::DIRECTION_BOTH);
-  in.set_step(0.02);
+  in.set_step_size(0.02);
   in.set_max_steps(123);
   in.set_max_length(7.5);
   in.set_max_time(3.25);
   in.set_terminal_speed(1e-9);
   in.set_abs_tolerance(1e-8);
   in.set_rel_tolerance(1e-7);
-  in.set_min_step(1e-4);
-  in.set_max_step(0.25);
+  in.set_min_step_size(1e-4);
+  in.set_max_step_size(0.25);
   auto p = FromProto(in);
   ASSERT_TRUE(p.ok()) << p.status();
   const integrate::IntegratorParams& ip = p->integrator;
@@ -94,17 +108,17 @@ TEST(ProtoConvertTest, Rk45DefaultStepBoundsMakeRoomForTheInitialStep) {
   // An initial step outside the default [1e-5, 0.5] moves the default bound, not the step.
   v1::IntegrationParams in;
   in.set_integrator(v1::INTEGRATOR_RK45);
-  in.set_step(2.0);
+  in.set_step_size(2.0);
   auto big = FromProto(in);
   ASSERT_TRUE(big.ok()) << big.status();
   EXPECT_EQ(big->integrator.step_size, 2.0);
   EXPECT_GE(big->integrator.max_step_size, 2.0);
-  in.set_step(1e-7);
+  in.set_step_size(1e-7);
   auto small = FromProto(in);
   ASSERT_TRUE(small.ok()) << small.status();
   EXPECT_LE(small->integrator.min_step_size, 1e-7);
   // A bound the client set is kept, and a step outside it is an error naming params.
-  in.set_min_step(1e-3);
+  in.set_min_step_size(1e-3);
   ExpectError(FromProto(in).status(), absl::StatusCode::kInvalidArgument, {"params"});
 }
 
@@ -114,31 +128,39 @@ TEST(ProtoConvertTest, BadIntegrationParamsNameTheField) {
     const char* field;
   };
   const Case cases[] = {
-      {[](v1::IntegrationParams& p) { p.set_step(-0.1); }, "params.step"},
-      {[](v1::IntegrationParams& p) { p.set_step(kNaN); }, "params.step"},
+      {[](v1::IntegrationParams& p) { p.set_step_size(-0.1); }, "params.step_size"},
+      {[](v1::IntegrationParams& p) { p.set_step_size(kNaN); }, "params.step_size"},
       {[](v1::IntegrationParams& p) { p.set_max_length(-1); }, "params.max_length"},
       {[](v1::IntegrationParams& p) { p.set_max_time(kInf); }, "params.max_time"},
       {[](v1::IntegrationParams& p) { p.set_terminal_speed(-1e-3); }, "params.terminal_speed"},
       {[](v1::IntegrationParams& p) { p.set_abs_tolerance(kNaN); }, "params.abs_tolerance"},
       {[](v1::IntegrationParams& p) { p.set_rel_tolerance(-1); }, "params.rel_tolerance"},
-      {[](v1::IntegrationParams& p) { p.set_min_step(-1); }, "params.min_step"},
-      {[](v1::IntegrationParams& p) { p.set_max_step(kNaN); }, "params.max_step"},
+      {[](v1::IntegrationParams& p) { p.set_min_step_size(-1); }, "params.min_step_size"},
+      {[](v1::IntegrationParams& p) { p.set_max_step_size(kNaN); }, "params.max_step_size"},
       {[](v1::IntegrationParams& p) { p.set_integrator(v1::Integrator(99)); },
-       "params.integrator has unknown value 99"},
-      {[](v1::IntegrationParams& p) { p.set_step_unit(v1::StepUnit(7)); },
-       "params.step_unit has unknown value 7"},
-      {[](v1::IntegrationParams& p) { p.set_direction(v1::Direction(-2)); },
-       "params.direction has unknown value -2"},
+       "params.integrator"},
+      {[](v1::IntegrationParams& p) { p.set_step_unit(v1::StepUnit(7)); }, "params.step_unit"},
+      {[](v1::IntegrationParams& p) { p.set_direction(v1::Direction(-2)); }, "params.direction"},
   };
   for (const Case& c : cases) {
     v1::IntegrationParams p;
     c.set(p);
-    ExpectError(FromProto(p).status(), absl::StatusCode::kInvalidArgument, {c.field});
+    ExpectViolation(FromProto(p).status(), c.field);
   }
+  v1::IntegrationParams unknown;
+  unknown.set_integrator(v1::Integrator(99));
+  ExpectError(FromProto(unknown).status(), absl::StatusCode::kInvalidArgument,
+              {"params.integrator has unknown value 99"});
+  v1::IntegrationParams rk45;  // an RK45 step outside [min, max]: Validate() names step_size
+  rk45.set_integrator(v1::INTEGRATOR_RK45);
+  rk45.set_step_size(0.1);
+  rk45.set_max_step_size(0.05);
+  ExpectViolation(FromProto(rk45).status(), "params.step_size");
   v1::IntegrationParams too_many;
   too_many.set_max_steps(uint32_t(integrate::kMaxStepsLimit) + 1);
   ExpectError(FromProto(too_many).status(), absl::StatusCode::kInvalidArgument,
               {"params.max_steps must be <= 1000000", "1000001"});
+  ExpectViolation(FromProto(too_many).status(), "params.max_steps");
   too_many.set_max_steps(uint32_t(integrate::kMaxStepsLimit));
   EXPECT_TRUE(FromProto(too_many).ok()) << "the limit itself is allowed";
 }
@@ -161,8 +183,7 @@ TEST(ProtoConvertTest, BadSeedsNameTheFieldAndTheIndex) {
   ExpectError(SeedsFromProto(seeds, "seeds").status(), absl::StatusCode::kInvalidArgument,
               {"seeds must hold at least 1 point"});
   for (int i = 0; i < 4; ++i) *seeds.Add() = V(0, 0, i == 2 ? kNaN : 0);
-  ExpectError(SeedsFromProto(seeds, "rake").status(), absl::StatusCode::kInvalidArgument,
-              {"rake[2]"});
+  ExpectViolation(SeedsFromProto(seeds, "rake").status(), "rake[2].z");
 }
 
 TEST(ProtoConvertTest, SeedTimeDefaultsToTheStartAndStaysInTheRange) {
@@ -174,6 +195,7 @@ TEST(ProtoConvertTest, SeedTimeDefaultsToTheStartAndStaysInTheRange) {
               {"seed_time = 5.5", "outside", "[2, 5]"});
   ExpectError(SeedTime(true, kNaN, unsteady).status(), absl::StatusCode::kInvalidArgument,
               {"seed_time must be finite"});
+  ExpectViolation(SeedTime(true, 5.5, unsteady).status(), "seed_time");
   const TimeRange steady{0.0, 0.0, true};
   EXPECT_EQ(*SeedTime(true, -40.0, steady), -40.0) << "a steady field answers any time";
   EXPECT_FALSE(SeedTime(true, kInf, steady).ok());
@@ -225,6 +247,8 @@ TEST(ProtoConvertTest, BadTimeListsNameTheFieldPath) {
     ExpectError(TimesFromProto(not_increasing, "output_times", range).status(),
                 absl::StatusCode::kInvalidArgument,
                 {"output_times must increase", "output_times[2] = 0.3"});
+    ExpectViolation(TimesFromProto(not_increasing, "output_times", range).status(),
+                    "output_times[2]");
   }
   {
     v1::TimeList outside;
@@ -246,6 +270,8 @@ TEST(ProtoConvertTest, BadTimeListsNameTheFieldPath) {
     ExpectError(TimesFromProto(backwards, "output_times", range).status(),
                 absl::StatusCode::kInvalidArgument,
                 {"output_times.end must be > output_times.start"});
+    ExpectViolation(TimesFromProto(backwards, "output_times", range).status(),
+                    "output_times.end");
   }
   {
     v1::TimeList late_start;
@@ -254,6 +280,8 @@ TEST(ProtoConvertTest, BadTimeListsNameTheFieldPath) {
     late_start.set_count(3);
     ExpectError(TimesFromProto(late_start, "output_times", range).status(),
                 absl::StatusCode::kInvalidArgument, {"output_times.start = -1", "outside"});
+    ExpectViolation(TimesFromProto(late_start, "output_times", range).status(),
+                    "output_times.start");
   }
   {
     v1::TimeList too_many;
@@ -266,6 +294,8 @@ TEST(ProtoConvertTest, BadTimeListsNameTheFieldPath) {
     for (int i = 0; i <= kMaxFamilyTimes; ++i) long_list.add_times(double(i) / 20000.0);
     ExpectError(TimesFromProto(long_list, "output_times", range).status(),
                 absl::StatusCode::kInvalidArgument, {"above the limit of 10000"});
+    ExpectViolation(TimesFromProto(long_list, "output_times", range).status(),
+                    "output_times.times");
   }
   EXPECT_TRUE(CheckOutputsAfter({0.5, 0.6}, 0.5, "release_times[0]").ok());
   ExpectError(CheckOutputsAfter({0.4, 0.6}, 0.5, "release_times[0]"),
@@ -287,32 +317,41 @@ TEST(ProtoConvertTest, SeedLineIsSampledFromStartToEnd) {
 }
 
 TEST(ProtoConvertTest, BadSeedLinesNameTheField) {
-  ExpectError(SeedLineFromProto(V(kNaN, 0, 0), V(1, 0, 0), 10).status(),
-              absl::StatusCode::kInvalidArgument, {"seed_start"});
-  ExpectError(SeedLineFromProto(V(0, 0, 0), V(1, kInf, 0), 10).status(),
-              absl::StatusCode::kInvalidArgument, {"seed_end"});
+  ExpectViolation(SeedLineFromProto(V(kNaN, 0, 0), V(1, 0, 0), 10).status(), "seed_start.x");
+  ExpectViolation(SeedLineFromProto(V(0, 0, 0), V(1, kInf, 0), 10).status(), "seed_end.y");
   ExpectError(SeedLineFromProto(V(0, 0, 0), V(1, 0, 0), 1).status(),
               absl::StatusCode::kInvalidArgument, {"seed_points must be in [2, 1000000], got 1"});
-  ExpectError(SeedLineFromProto(V(0, 0, 0), V(1, 0, 0), 2'000'000).status(),
-              absl::StatusCode::kInvalidArgument, {"seed_points", "2000000"});
+  ExpectViolation(SeedLineFromProto(V(0, 0, 0), V(1, 0, 0), 2'000'000).status(), "seed_points");
   ExpectError(SeedLineFromProto(V(1, 1, 1), V(1, 1, 1), 10).status(),
               absl::StatusCode::kInvalidArgument, {"seed_start and seed_end must differ"});
+  ExpectViolation(SeedLineFromProto(V(1, 1, 1), V(1, 1, 1), 10).status(), "seed_end");
 }
 
-TEST(ProtoConvertTest, FrontParamsFollowTheFrontAdvance) {
+FrontExtent ArcLength(double amount) {
+  v1::ComputeStreamSurfaceRequest request;
+  request.set_arc_length(amount);
+  return FrontExtentOf(request);
+}
+FrontExtent IntegrationTime(double amount) {
+  v1::ComputePathSurfaceRequest request;
+  request.set_integration_time(amount);
+  return FrontExtentOf(request);
+}
+
+TEST(ProtoConvertTest, FrontParamsFollowTheFrontExtent) {
   auto line = SeedLineFromProto(V(0, 0, 0), V(1, 0, 0), 11);
   ASSERT_TRUE(line.ok());
   v1::IntegrationParams params;
-  auto arc = FrontParams(params, v1::FRONT_ADVANCE_UNSPECIFIED, 2.5, line->curve);
+  auto arc = FrontParams(params, ArcLength(2.5), line->curve);
   ASSERT_TRUE(arc.ok()) << arc.status();
-  EXPECT_EQ(arc->front_advance, surface::FrontAdvance::kArcLength) << "unspecified = arc length";
+  EXPECT_EQ(arc->front_advance, surface::FrontAdvance::kArcLength);
   EXPECT_EQ(arc->front_step_length, 0.05) << "step 0 = 0.05";
   EXPECT_EQ(arc->max_length, 2.5);
   EXPECT_EQ(arc->integrator.step_unit, integrate::StepUnit::kLength);
   EXPECT_NEAR(arc->max_edge_length, 0.1, 1e-12) << "the seeding line's initial spacing";
 
-  params.set_step(0.2);
-  auto time = FrontParams(params, v1::FRONT_ADVANCE_TIME, 4.0, line->curve);
+  params.set_step_size(0.2);
+  auto time = FrontParams(params, IntegrationTime(4.0), line->curve);
   ASSERT_TRUE(time.ok()) << time.status();
   EXPECT_EQ(time->front_advance, surface::FrontAdvance::kTime);
   EXPECT_EQ(time->front_step_time, 0.2);
@@ -324,18 +363,26 @@ TEST(ProtoConvertTest, BadFrontParamsNameTheField) {
   auto line = SeedLineFromProto(V(0, 0, 0), V(1, 0, 0), 11);
   ASSERT_TRUE(line.ok());
   v1::IntegrationParams params;
-  for (double length : {0.0, -1.0, kNaN, kInf})
-    ExpectError(FrontParams(params, v1::FRONT_ADVANCE_TIME, length, line->curve).status(),
-                absl::StatusCode::kInvalidArgument, {"length (how far the front advances)"});
-  ExpectError(FrontParams(params, v1::FrontAdvance(9), 1.0, line->curve).status(),
-              absl::StatusCode::kInvalidArgument, {"front_advance has unknown value 9"});
+  for (double amount : {0.0, -1.0, kNaN, kInf}) {
+    ExpectViolation(FrontParams(params, IntegrationTime(amount), line->curve).status(),
+                    "integration_time");
+    ExpectViolation(FrontParams(params, ArcLength(amount), line->curve).status(), "arc_length");
+  }
+  ExpectError(FrontParams(params, ArcLength(-1), line->curve).status(),
+              absl::StatusCode::kInvalidArgument, {"arc_length (how far the front advances)"});
+  ExpectViolation(FrontParams(params, FrontExtentOf(v1::ComputeStreamSurfaceRequest()),
+                              line->curve)
+                      .status(),
+                  "arc_length");  // neither member of the oneof set
+  // 2e6 / 0.05 fronts: above the limit.
+  ExpectViolation(FrontParams(params, ArcLength(2e6), line->curve).status(), "arc_length");
   params.set_direction(v1::DIRECTION_BOTH);
-  ExpectError(FrontParams(params, v1::FRONT_ADVANCE_TIME, 1.0, line->curve).status(),
-              absl::StatusCode::kInvalidArgument, {"params.direction must be forward or backward"});
+  ExpectViolation(FrontParams(params, IntegrationTime(1.0), line->curve).status(),
+                  "params.direction");
   params.set_direction(v1::DIRECTION_FORWARD);
-  params.set_step(-3);
-  ExpectError(FrontParams(params, v1::FRONT_ADVANCE_TIME, 1.0, line->curve).status(),
-              absl::StatusCode::kInvalidArgument, {"params.step"});
+  params.set_step_size(-3);
+  ExpectViolation(FrontParams(params, IntegrationTime(1.0), line->curve).status(),
+                  "params.step_size");
 }
 
 TEST(ProtoConvertTest, PatchKeepsItsVectorsAndDefaultsTheResolution) {
@@ -362,17 +409,17 @@ TEST(ProtoConvertTest, BadPatchesNameTheField) {
   };
   v1::ComputeTimeSurfacesRequest r = good();
   r.mutable_origin()->set_y(kNaN);
-  ExpectError(PatchFromProto(r).status(), absl::StatusCode::kInvalidArgument, {"origin"});
+  ExpectViolation(PatchFromProto(r).status(), "origin.y");
   r = good();
   r.mutable_edge_q()->set_z(kInf);
-  ExpectError(PatchFromProto(r).status(), absl::StatusCode::kInvalidArgument, {"edge_q"});
+  ExpectViolation(PatchFromProto(r).status(), "edge_q.z");
   r = good();
   r.set_res_p(1);
   ExpectError(PatchFromProto(r).status(), absl::StatusCode::kInvalidArgument,
               {"res_p must be in [2, 1000000] (or 0 for 20), got 1"});
   r = good();
   r.set_res_q(1'000'001);
-  ExpectError(PatchFromProto(r).status(), absl::StatusCode::kInvalidArgument, {"res_q"});
+  ExpectViolation(PatchFromProto(r).status(), "res_q");
   r = good();
   *r.mutable_edge_q() = V(2, 0, 0);  // parallel to edge_p: no patch
   ExpectError(PatchFromProto(r).status(), absl::StatusCode::kInvalidArgument, {"seeding patch"});

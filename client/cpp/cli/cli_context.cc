@@ -1,5 +1,8 @@
 #include "client/cpp/cli/cli_context.h"
 
+#include "client/cpp/cli/api_names.h"
+#include "common/status/field_violation.h"
+
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -27,6 +30,14 @@ void AddJsonFlag(CLI::App* command, CliContext& context) {
   AddGlobalOperationFlags(*command, context);
 }
 
+void AddPageOptions(CLI::App* command, PageOptions& page) {
+  command->add_option("--page-size", page.size,
+                      "show one page of at most N entries (the server allows 1..1000) and its "
+                      "next_page_token; default: every page");
+  command->add_option("--page-token", page.token,
+                      "the page after the one whose next_page_token this is");
+}
+
 void AddGlobalOperationFlags(CLI::App& app, CliContext& context) {
   app.add_flag("--progress", context.progress,
                "print the server's progress (stage, percent done) on stderr while it works");
@@ -41,14 +52,14 @@ void PrintProgress(const v1::OperationProgress& p, bool json) {
   static std::string last;
   std::lock_guard<std::mutex> lock(mutex);
   const int percent = int(std::floor(p.fraction() * 100));
-  std::string key = p.request_id() + '|' + p.stage() + '|' + std::to_string(percent) +
+  std::string key = p.request_id() + '|' + OperationStageName(p.stage()) + '|' + std::to_string(percent) +
                     (p.done() ? "|done" : "");
   if (key == last) return;
   last = std::move(key);
   if (json) {
     nlohmann::ordered_json line = {{"request_id", p.request_id()},
                                    {"method", p.method()},
-                                   {"stage", p.stage()},
+                                   {"stage", OperationStageName(p.stage())},
                                    {"fraction", p.fraction()},
                                    {"done", p.done()}};
     if (p.done()) {
@@ -58,7 +69,7 @@ void PrintProgress(const v1::OperationProgress& p, bool json) {
     std::cerr << line.dump() << std::endl;
     return;
   }
-  std::cerr << p.method() << ": " << (p.stage().empty() ? "-" : p.stage()) << "  " << percent
+  std::cerr << p.method() << ": " << (p.stage() == v1::OPERATION_STAGE_UNSPECIFIED ? "-" : OperationStageName(p.stage())) << "  " << percent
             << "%";
   if (p.done())
     std::cerr << "  done"
@@ -68,9 +79,39 @@ void PrintProgress(const v1::OperationProgress& p, bool json) {
   std::cerr << std::endl;
 }
 
+namespace {
+bool json_errors = false;
+}  // namespace
+
+void SetJsonErrors(bool json) { json_errors = json; }
+
 int Fail(const absl::Status& status) {
-  std::cerr << "clearflow: " << absl::StatusCodeToString(status.code()) << ": "
-            << status.message() << std::endl;
+  const std::vector<status::FieldViolation> fields = status::FieldViolationsOf(status);
+  const std::vector<status::QuotaViolation> quotas = status::QuotaViolationsOf(status);
+  if (json_errors) {
+    nlohmann::ordered_json error = {{"code", absl::StatusCodeToString(status.code())},
+                                    {"message", std::string(status.message())}};
+    if (!fields.empty()) {
+      nlohmann::ordered_json list = nlohmann::ordered_json::array();
+      for (const auto& v : fields)
+        list.push_back({{"field", v.field}, {"description", v.description}});
+      error["field_violations"] = std::move(list);
+    }
+    if (!quotas.empty()) {
+      nlohmann::ordered_json list = nlohmann::ordered_json::array();
+      for (const auto& v : quotas)
+        list.push_back({{"subject", v.subject}, {"description", v.description}});
+      error["quota_violations"] = std::move(list);
+    }
+    std::cerr << error.dump() << std::endl;
+  } else {
+    std::cerr << "clearflow: " << absl::StatusCodeToString(status.code()) << ": "
+              << status.message() << std::endl;
+    for (const auto& v : fields) std::cerr << "  " << v.field << ": " << v.description << "\n";
+    for (const auto& v : quotas)
+      std::cerr << "  limit " << v.subject << ": " << v.description << "\n";
+    std::cerr << std::flush;
+  }
   switch (status.code()) {
     case absl::StatusCode::kInvalidArgument:
     case absl::StatusCode::kOutOfRange: return 2;

@@ -38,6 +38,15 @@ struct Verb {
 // Adds --json, --progress and --request-id to a subcommand so they may stand after the verb
 // as well as before it.
 void AddJsonFlag(CLI::App* command, CliContext& context);
+// --page-size N / --page-token T of the list verbs (datasets, objects): without either the
+// verb follows every page; with one it shows that page and its next_page_token.
+struct PageOptions {
+  int32_t size = 0;
+  std::string token;
+  bool one_page() const { return size != 0 || !token.empty(); }
+};
+void AddPageOptions(CLI::App* command, PageOptions& page);
+
 // The global forms of --progress and --request-id (before the verb).
 void AddGlobalOperationFlags(CLI::App& app, CliContext& context);
 
@@ -46,8 +55,16 @@ void AddGlobalOperationFlags(CLI::App& app, CliContext& context);
 // "code", "message"]}.
 void PrintProgress(const v1::OperationProgress& progress, bool json);
 
-// Prints "clearflow: CODE: message" on stderr; exit code 2 for the caller's mistakes
-// (INVALID_ARGUMENT, OUT_OF_RANGE), 3 for NOT_FOUND, 1 otherwise.
+// How Fail prints errors: JSON when the verb runs with --json. Set once by main() after the
+// command line is parsed (--json may follow the verb).
+void SetJsonErrors(bool json);
+
+// Prints the error on stderr and returns the exit code: 2 for the caller's mistakes
+// (INVALID_ARGUMENT, OUT_OF_RANGE), 3 for NOT_FOUND, 1 otherwise. Plain: "clearflow: CODE:
+// message", then a line "  FIELD: DESCRIPTION" per field violation ("  limit SUBJECT:
+// DESCRIPTION" per quota violation). With JSON errors one object {"code", "message",
+// "field_violations": [{"field", "description"}], "quota_violations": [{"subject",
+// "description"}]} (the lists only when not empty).
 int Fail(const absl::Status& status);
 
 // Writes bytes to a file; an error names the path.

@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "client/cpp/cli/api_names.h"
 #include "client/cpp/cli/cli_context.h"
 
 namespace clearflow::cli {
@@ -14,30 +15,30 @@ json Array(const google::protobuf::RepeatedField<T>& values) {
 
 json ExtentJson(const v1::Extent& e) { return {{"lo", Array(e.lo())}, {"hi", Array(e.hi())}}; }
 
-std::string KindName(v1::ArrayKind kind) {
-  switch (kind) {
-    case v1::ARRAY_KIND_SCALAR: return "scalar";
-    case v1::ARRAY_KIND_VECTOR: return "vector";
-    case v1::ARRAY_KIND_TENSOR: return "tensor";
-    default: return "unknown";
-  }
-}
-
-int RunDatasets(CliContext& c) {
-  auto response = c.Client().ListDatasets();
+// Every page by default; with --page-size (or --page-token) the one page asked for, and in
+// --json an object {"datasets": [...], "next_page_token": "..."} instead of the plain array.
+int RunDatasets(CliContext& c, const PageOptions& page) {
+  auto response = page.one_page() ? c.Client().ListDatasets(page.size, page.token)
+                                  : c.Client().ListAllDatasets();
   if (!response.ok()) return Fail(response.status());
   if (c.json_output) {
-    json out = json::array();
+    json list = json::array();
     for (const auto& d : response->datasets())
-      out.push_back({{"name", d.name()},
-                     {"format", d.format()},
-                     {"description", d.description()},
-                     {"file_bytes", d.file_bytes()}});
+      list.push_back({{"name", d.name()},
+                      {"format", DatasetFormatName(d.format())},
+                      {"description", d.description()},
+                      {"file_bytes", d.file_bytes()}});
+    const json out = page.one_page()
+                         ? json{{"datasets", list}, {"next_page_token", response->next_page_token()}}
+                         : list;
     std::cout << out.dump(2) << std::endl;
     return 0;
   }
   for (const auto& d : response->datasets())
-    std::printf("%-36s %-10s %s\n", d.name().c_str(), d.format().c_str(), d.description().c_str());
+    std::printf("%-36s %-10s %s\n", d.name().c_str(), DatasetFormatName(d.format()).c_str(),
+                d.description().c_str());
+  if (page.one_page() && !response->next_page_token().empty())
+    std::printf("next_page_token: %s\n", response->next_page_token().c_str());
   return 0;
 }
 
@@ -48,12 +49,12 @@ int RunDescribe(CliContext& c, const std::string& name) {
     json fields = json::array();
     for (const auto& a : d->arrays())
       fields.push_back({{"name", a.name()},
-                        {"kind", KindName(a.kind())},
+                        {"kind", ArrayKindName(a.kind())},
                         {"components", a.components()},
                         {"min", a.min()},
                         {"max", a.max()}});
     const json out = {{"name", d->name()},
-                      {"format", d->format()},
+                      {"format", DatasetFormatName(d->format())},
                       {"dims", Array(d->dims())},
                       {"origin", Array(d->origin())},
                       {"spacing", Array(d->spacing())},
@@ -73,7 +74,7 @@ int RunDescribe(CliContext& c, const std::string& name) {
     return 0;
   }
   std::printf("%s (%s)\n  grid    %lld x %lld x %lld = %lld points, %lld valid\n",
-              d->name().c_str(), d->format().c_str(), (long long)d->dims(0),
+              d->name().c_str(), DatasetFormatName(d->format()).c_str(), (long long)d->dims(0),
               (long long)d->dims(1), (long long)d->dims(2), (long long)d->num_points(),
               (long long)d->valid_points());
   if (d->nonfinite_points() > 0)
@@ -86,7 +87,7 @@ int RunDescribe(CliContext& c, const std::string& name) {
               d->times(d->times_size() - 1));
   for (const auto& a : d->arrays())
     std::printf("  field   %-16s %-7s range %g .. %g\n", a.name().c_str(),
-                KindName(a.kind()).c_str(), a.min(), a.max());
+                ArrayKindName(a.kind()).c_str(), a.min(), a.max());
   return 0;
 }
 
@@ -96,7 +97,7 @@ int RunStats(CliContext& c, const std::string& dataset, const std::string& attri
   if (!s.ok()) return Fail(s.status());
   if (c.json_output) {
     const json out = {{"dataset", s->dataset()}, {"attribute", s->attribute()},
-                      {"step", s->step()},       {"time", s->time()},
+                      {"step", s->time_step()},       {"time", s->time()},
                       {"count", s->count()},     {"min", s->min()},
                       {"max", s->max()},         {"mean", s->mean()},
                       {"stddev", s->stddev()},   {"compute_seconds", s->compute_seconds()}};
@@ -105,7 +106,7 @@ int RunStats(CliContext& c, const std::string& dataset, const std::string& attri
   }
   std::printf("%s of %s, step %u (t = %g), %lld valid points\n  min %g  max %g  mean %g  "
               "stddev %g\n",
-              s->attribute().c_str(), s->dataset().c_str(), s->step(), s->time(),
+              s->attribute().c_str(), s->dataset().c_str(), s->time_step(), s->time(),
               (long long)s->count(), s->min(), s->max(), s->mean(), s->stddev());
   return 0;
 }
@@ -117,7 +118,7 @@ int RunExportField(CliContext& c, const v1::ExportFieldRequest& request, const s
   if (c.json_output) {
     json attributes = json::array();
     for (const std::string& a : request.attributes()) attributes.push_back(a);
-    std::cout << json{{"dataset", request.dataset()}, {"step", request.step()},
+    std::cout << json{{"dataset", request.dataset()}, {"step", request.time_step()},
                       {"attributes", attributes}, {"out", out}, {"bytes", bytes->size()}}
                      .dump(2)
               << std::endl;
@@ -132,7 +133,9 @@ int RunExportField(CliContext& c, const v1::ExportFieldRequest& request, const s
 void AddDatasetVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs) {
   auto* datasets = app.add_subcommand("datasets", "list the datasets the server offers");
   AddJsonFlag(datasets, c);
-  verbs.push_back({datasets, [&c] { return RunDatasets(c); }});
+  auto page = std::make_shared<PageOptions>();
+  AddPageOptions(datasets, *page);
+  verbs.push_back({datasets, [&c, page] { return RunDatasets(c, *page); }});
 
   auto name = std::make_shared<std::string>();
   auto* describe = app.add_subcommand("describe", "grid, fields, value ranges and time steps");
@@ -172,7 +175,7 @@ void AddDatasetVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs) {
   AddJsonFlag(export_field, c);
   verbs.push_back({export_field, [&c, name, step, attributes, omit, out, request] {
                      request->set_dataset(*name);
-                     request->set_step(*step);
+                     request->set_time_step(*step);
                      for (const std::string& a : *attributes) request->add_attributes(a);
                      request->set_omit_source_arrays(*omit);
                      return RunExportField(c, *request, *out);

@@ -189,9 +189,7 @@ int RunPathSurface(CliContext& c, const std::string& dataset, const FamilyOption
   if (absl::Status s = PrepareRequest(dataset, o, request, [&] {
         SetSeedTime(f, request);
         RETURN_IF_ERROR(FillSeedLine(f, request));
-        request.set_length(f.length);
-        request.set_front_advance(f.front == "time" ? v1::FRONT_ADVANCE_TIME
-                                                    : v1::FRONT_ADVANCE_ARC_LENGTH);
+        SetFrontExtent(f.front, f.length, request);
         return absl::OkStatus();
       });
       !s.ok())

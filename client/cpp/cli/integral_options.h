@@ -60,8 +60,17 @@ void FillCommonFields(const std::string& dataset, const IntegrationOptions& o, R
 // The field step and sampled attributes of a steady structure's request.
 template <typename Request>
 void FillFieldFields(const IntegrationOptions& o, Request& request) {
-  request.set_step(o.time_step);
+  request.set_time_step(o.time_step);
   for (const std::string& a : o.attributes) request.add_attributes(a);
+}
+
+// How far a surface's front advances: --front time sets integration_time, else arc_length.
+template <typename Request>
+void SetFrontExtent(const std::string& front, double length, Request& request) {
+  if (front == "time")
+    request.set_integration_time(length);
+  else
+    request.set_arc_length(length);
 }
 
 // Writes the geometry when --out was given (with --session alone it stays on the server).

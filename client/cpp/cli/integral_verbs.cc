@@ -9,6 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "client/cpp/cli/api_names.h"
 #include "client/cpp/cli/cli_context.h"
 #include "client/cpp/cli/integral_options.h"
 
@@ -61,7 +62,7 @@ v1::IntegrationParams ToParams(const IntegrationOptions& o) {
   p.set_direction(o.direction == "both"       ? v1::DIRECTION_BOTH
                   : o.direction == "backward" ? v1::DIRECTION_BACKWARD
                                               : v1::DIRECTION_FORWARD);
-  p.set_step(o.step);
+  p.set_step_size(o.step);
   p.set_max_steps(o.max_steps);
   p.set_max_length(o.max_length);
   p.set_max_time(o.max_time);
@@ -133,7 +134,7 @@ int PrintCurves(CliContext& c, const std::string& dataset, const char* what,
   if (absl::Status s = MaybeWriteGeometry(o, r.vtp()); !s.ok()) return Fail(s);
   if (c.json_output) {
     json t = json::object();
-    for (const auto& count : r.terminations()) t[count.reason()] = count.count();
+    for (const auto& count : r.terminations()) t[TerminationName(count.reason())] = count.count();
     std::cout << json{{"dataset", dataset},
                       {"curves", r.num_curves()},
                       {"points", r.num_points()},
@@ -150,7 +151,7 @@ int PrintCurves(CliContext& c, const std::string& dataset, const char* what,
               (unsigned long long)r.num_points(), r.compute_seconds(),
               o.out.empty() ? r.object().c_str() : o.out.c_str());
   for (const auto& t : r.terminations())
-    std::printf("  %-16s %llu\n", t.reason().c_str(), (unsigned long long)t.count());
+    std::printf("  %-16s %llu\n", TerminationName(t.reason()).c_str(), (unsigned long long)t.count());
   return 0;
 }
 
@@ -205,9 +206,7 @@ int RunStreamSurface(CliContext& c, const std::string& dataset, const std::strin
       !s.ok())
     return Fail(s);
   request.set_seed_points(seed_points);
-  request.set_length(length);
-  request.set_front_advance(front == "time" ? v1::FRONT_ADVANCE_TIME
-                                            : v1::FRONT_ADVANCE_ARC_LENGTH);
+  SetFrontExtent(front, length, request);
   auto r = c.Client().ComputeStreamSurface(request);
   if (!r.ok()) return Fail(r.status());
   return PrintSurface(c, dataset, "stream surface", o, *r);

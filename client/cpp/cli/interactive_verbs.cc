@@ -76,7 +76,7 @@ v1::LiveObject ToLiveObject(const LiveSpec& l, bool ribbons) {
   v1::LiveObject o;
   o.set_id("live");
   v1::IntegrationParams params;
-  params.set_step(l.step);
+  params.set_step_size(l.step);
   params.set_max_steps(l.max_steps);
   const bool rake = l.kind == "streamlines" || l.kind == "pathlines";
   if (rake) {
@@ -87,7 +87,7 @@ v1::LiveObject ToLiveObject(const LiveSpec& l, bool ribbons) {
   if (l.kind == "streamlines") {
     v1::ComputeStreamlinesRequest* r = o.mutable_streamlines();
     r->set_dataset(l.dataset);
-    r->set_step(l.time_step);
+    r->set_time_step(l.time_step);
     *r->mutable_params() = params;
     if (ribbons) r->add_attributes("vorticity");
   } else if (l.kind == "pathlines") {
@@ -98,11 +98,11 @@ v1::LiveObject ToLiveObject(const LiveSpec& l, bool ribbons) {
   } else if (l.kind == "stream-surface") {
     v1::ComputeStreamSurfaceRequest* r = o.mutable_stream_surface();
     r->set_dataset(l.dataset);
-    r->set_step(l.time_step);
+    r->set_time_step(l.time_step);
     *r->mutable_seed_start() = l.a;
     *r->mutable_seed_end() = l.b;
     r->set_seed_points(l.seed_points);
-    r->set_length(l.length);
+    r->set_arc_length(l.length);  // the live `length` key: fronts of equal arc length
     *r->mutable_params() = params;
   } else {
     v1::ComputePathSurfaceRequest* r = o.mutable_path_surface();
@@ -111,7 +111,7 @@ v1::LiveObject ToLiveObject(const LiveSpec& l, bool ribbons) {
     *r->mutable_seed_start() = l.a;
     *r->mutable_seed_end() = l.b;
     r->set_seed_points(l.seed_points);
-    r->set_length(l.length);
+    r->set_arc_length(l.length);
     *r->mutable_params() = params;
   }
   return o;

@@ -4,13 +4,14 @@
 #include <iostream>
 #include <memory>
 
+#include "client/cpp/cli/api_names.h"
 #include "client/cpp/cli/cli_context.h"
 
 namespace clearflow::cli {
 namespace {
 
 json ProgressJson(const v1::OperationProgress& p) {
-  json out = {{"request_id", p.request_id()}, {"method", p.method()}, {"stage", p.stage()},
+  json out = {{"request_id", p.request_id()}, {"method", p.method()}, {"stage", OperationStageName(p.stage())},
               {"fraction", p.fraction()},     {"done", p.done()}};
   if (p.done()) {
     out["code"] = absl::StatusCodeToString(static_cast<absl::StatusCode>(p.code()));
@@ -37,7 +38,7 @@ void AddOperationVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs) {
                              if (c.json_output)
                                std::cout << ProgressJson(p).dump() << std::endl;
                              else
-                               std::cout << p.stage() << "  " << int(p.fraction() * 100) << "%"
+                               std::cout << OperationStageName(p.stage()) << "  " << int(p.fraction() * 100) << "%"
                                          << (p.done() ? "  done" : "") << std::endl;
                            });
                        if (!s.ok()) return Fail(s);
@@ -59,7 +60,7 @@ void AddOperationVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs) {
                          std::cout << ProgressJson(*p).dump(2) << std::endl;
                        else
                          std::cout << "cancel requested: " << p->method() << " at "
-                                   << (p->stage().empty() ? "-" : p->stage()) << " "
+                                   << (p->stage() == v1::OPERATION_STAGE_UNSPECIFIED ? "-" : OperationStageName(p->stage())) << " "
                                    << int(p->fraction() * 100) << "%"
                                    << (p->done() ? " (already done)" : "") << std::endl;
                        return 0;

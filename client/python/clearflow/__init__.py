@@ -19,7 +19,7 @@ Example::
 
 Every error is a clearflow.ClearFlowError with .code (grpc.StatusCode) and .message.
 """
-from clearflow.errors import ClearFlowError
+from clearflow.errors import ClearFlowError, FieldViolation, QuotaViolation
 from clearflow.client import (ArrayInfo, Client, Dataset, DatasetSummary, Stats)
 from clearflow.families import FamilyMember, FamilyResult, TimeRange
 from clearflow.interact import Frame, Live, View
@@ -31,6 +31,7 @@ from clearflow.progress import Progress
 from clearflow.visibility import ItemVisibility, ViewVisibility, VisibilityResult
 
 __all__ = ["ArrayInfo", "COLOR_MAPS", "Camera", "ClearFlowError", "Client", "Dataset",
+           "FieldViolation", "QuotaViolation",
            "DatasetSummary", "Frame", "ObjectInfo", "Pick", "RenderItem", "RenderResult", "Session",
            "SessionInfo", "Stats", "StreamSurfaceResult", "StreamlinesResult", "View",
            "FamilyMember", "FamilyResult", "Live", "TimeRange", "Progress", "ItemVisibility",

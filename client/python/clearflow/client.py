@@ -8,7 +8,7 @@ from typing import Iterable, List, Optional, Sequence
 
 import grpc
 
-from clearflow import interact, params, progress
+from clearflow import interact, names, params, progress
 from clearflow import render as render_args
 from clearflow.errors import ClearFlowError, from_rpc_error
 from clearflow.families import FamilyCalls
@@ -19,6 +19,7 @@ from clearflow.v1 import clearflow_service_pb2 as pb
 from clearflow.v1 import clearflow_service_pb2_grpc as pb_grpc
 
 _MAX_MESSAGE = 256 << 20
+_LARGEST_PAGE = 1000  # the most ListDatasets / ListObjects return per call
 
 
 @dataclass
@@ -66,10 +67,6 @@ class Stats:
     max: float
     mean: float
     stddev: float
-
-
-_KINDS = {pb.ARRAY_KIND_SCALAR: "scalar", pb.ARRAY_KIND_VECTOR: "vector",
-          pb.ARRAY_KIND_TENSOR: "tensor"}
 
 
 class Client(FamilyCalls):
@@ -169,10 +166,23 @@ class Client(FamilyCalls):
     # --- datasets -------------------------------------------------------------------------
 
     def datasets(self) -> List[DatasetSummary]:
-        """ListDatasets: the embedded datasets and the files under the server's data root."""
-        response = self._call("ListDatasets", pb.ListDatasetsRequest())
-        return [DatasetSummary(d.name, d.format, d.description, d.file_bytes)
-                for d in response.datasets]
+        """ListDatasets: the embedded datasets and the files under the server's data root,
+        every page (the server sends at most 1000 a call)."""
+        return [DatasetSummary(d.name, names.dataset_format(d.format), d.description,
+                               d.file_bytes)
+                for d in self._pages("ListDatasets", pb.ListDatasetsRequest(), "datasets")]
+
+    def _pages(self, method: str, request, field: str) -> list:
+        """Every entry of a paged List call: asks for the largest pages and follows
+        next_page_token until it is empty."""
+        request.page_size = _LARGEST_PAGE
+        out = []
+        while True:
+            response = self._call(method, request)
+            out.extend(getattr(response, field))
+            if not response.next_page_token:
+                return out
+            request.page_token = response.next_page_token
 
     def describe(self, name: str) -> Dataset:
         """GetDataset: grid, fields (with value ranges) and time steps of one dataset.
@@ -181,10 +191,11 @@ class Client(FamilyCalls):
         """
         d = self._call("GetDataset", pb.GetDatasetRequest(name=name))
         return Dataset(
-            name=d.name, format=d.format, dims=list(d.dims), origin=list(d.origin),
+            name=d.name, format=names.dataset_format(d.format), dims=list(d.dims),
+            origin=list(d.origin),
             spacing=list(d.spacing), times=list(d.times), num_points=d.num_points,
             valid_points=d.valid_points,
-            fields=[ArrayInfo(a.name, _KINDS.get(a.kind, "unknown"), a.components, a.min, a.max)
+            fields=[ArrayInfo(a.name, names.array_kind(a.kind), a.components, a.min, a.max)
                     for a in d.arrays],
             attributes=list(d.attributes),
             bounds_min=list(d.bounds_min), bounds_max=list(d.bounds_max),
@@ -198,7 +209,7 @@ class Client(FamilyCalls):
         """
         s = self._call("ComputeAttributeStats",
                        pb.ComputeAttributeStatsRequest(dataset=dataset, attribute=attribute,
-                                                       step=step))
+                                                       time_step=step))
         return Stats(s.dataset, s.attribute, s.step, s.time, s.count, s.min, s.max, s.mean,
                      s.stddev)
 
@@ -210,7 +221,7 @@ class Client(FamilyCalls):
         path, the file is also written there.
         """
         data = self._download("ExportField", pb.ExportFieldRequest(
-            dataset=dataset, step=step, attributes=list(attributes),
+            dataset=dataset, time_step=step, attributes=list(attributes),
             omit_source_arrays=omit_source_arrays))
         if path:
             write(path, data)
@@ -245,7 +256,7 @@ class Client(FamilyCalls):
         "params.step"), RESOURCE_EXHAUSTED past the server's seed or vertex budget.
         """
         request = pb.ComputeStreamlinesRequest(
-            dataset=dataset, step=time_step, seeds=params.seeds(seeds),
+            dataset=dataset, time_step=time_step, seeds=params.seeds(seeds),
             params=params.integration(step, integrator, max_steps, direction, step_unit,
                                       max_length, max_time, terminal_speed, abs_tolerance,
                                       rel_tolerance, min_step, max_step),
@@ -254,7 +265,8 @@ class Client(FamilyCalls):
         r = self._call("ComputeStreamlines", request)
         return StreamlinesResult(
             num_curves=r.num_curves, num_points=r.num_points,
-            terminations={t.reason: t.count for t in r.terminations}, vtp=r.vtp,
+            terminations={names.termination(t.reason): t.count for t in r.terminations},
+            vtp=r.vtp,
             object=r.object, compute_seconds=r.compute_seconds)
 
     def stream_surface(self, dataset: str, seed_start, seed_end, length: float,
@@ -274,13 +286,13 @@ class Client(FamilyCalls):
         Other arguments as streamlines().
         """
         request = pb.ComputeStreamSurfaceRequest(
-            dataset=dataset, step=time_step,
+            dataset=dataset, time_step=time_step,
             seed_start=params.vec3(seed_start, "seed_start"),
             seed_end=params.vec3(seed_end, "seed_end"), seed_points=seed_points,
-            length=length,
+            **params.front_extent(front, length),
             params=params.integration(step=step, integrator=integrator, direction=direction),
             attributes=list(attributes), session=params.session_name(session),
-            omit_geometry=not keep_geometry, front_advance=params.front_advance(front))
+            omit_geometry=not keep_geometry)
         r = self._call("ComputeStreamSurface", request)
         return StreamSurfaceResult(
             num_vertices=r.num_vertices, num_triangles=r.num_triangles,

@@ -16,7 +16,7 @@ import os
 from dataclasses import dataclass, field
 from typing import List, Optional, Sequence
 
-from clearflow import params
+from clearflow import names, params
 from clearflow.errors import invalid_argument
 from clearflow.results import StreamlinesResult, StreamSurfaceResult, write
 from clearflow.v1 import clearflow_service_pb2 as pb
@@ -124,7 +124,8 @@ class FamilyCalls:
             session=params.session_name(session), omit_geometry=not keep_geometry))
         return StreamlinesResult(
             num_curves=r.num_curves, num_points=r.num_points,
-            terminations={t.reason: t.count for t in r.terminations}, vtp=r.vtp,
+            terminations={names.termination(t.reason): t.count for t in r.terminations},
+            vtp=r.vtp,
             object=r.object, compute_seconds=r.compute_seconds)
 
     def path_surface(self, dataset: str, seed_start, seed_end, length: float,
@@ -137,9 +138,9 @@ class FamilyCalls:
         r = self._call("ComputePathSurface", pb.ComputePathSurfaceRequest(
             dataset=dataset, seed_start=params.vec3(seed_start, "seed_start"),
             seed_end=params.vec3(seed_end, "seed_end"), seed_points=seed_points,
-            **_optional(seed_time=seed_time), length=length,
+            **_optional(seed_time=seed_time), **params.front_extent(front, length),
             params=_params(step, integrator, 0, direction=direction),
-            front_advance=params.front_advance(front), session=params.session_name(session),
+            session=params.session_name(session),
             omit_geometry=not keep_geometry))
         return StreamSurfaceResult(
             num_vertices=r.num_vertices, num_triangles=r.num_triangles,

@@ -83,7 +83,7 @@ class Live:
                                               count=int(count)))
             if self.kind == "streamlines":
                 out.streamlines.CopyFrom(pb.ComputeStreamlinesRequest(
-                    dataset=self.dataset, step=self.time_step, seeds=seeds, params=p))
+                    dataset=self.dataset, time_step=self.time_step, seeds=seeds, params=p))
             else:
                 out.pathlines.CopyFrom(pb.ComputePathlinesRequest(
                     dataset=self.dataset, seeds=seeds, params=p,
@@ -96,10 +96,10 @@ class Live:
                                    f"got {self.seed_line!r}") from None
         common = dict(dataset=self.dataset, seed_start=params.vec3(start, f"{where}: seed_line"),
                       seed_end=params.vec3(end, f"{where}: seed_line"),
-                      seed_points=self.seed_points, length=self.length, params=p,
-                      front_advance=params.front_advance(self.front))
+                      seed_points=self.seed_points, params=p,
+                      **params.front_extent(self.front, self.length))
         if self.kind == "stream_surface":
-            out.stream_surface.CopyFrom(pb.ComputeStreamSurfaceRequest(step=self.time_step,
+            out.stream_surface.CopyFrom(pb.ComputeStreamSurfaceRequest(time_step=self.time_step,
                                                                         **common))
         else:
             out.path_surface.CopyFrom(pb.ComputePathSurfaceRequest(

@@ -10,7 +10,8 @@ _INTEGRATORS = {"rk4": pb.INTEGRATOR_RK4, "rk45": pb.INTEGRATOR_RK45}
 _STEP_UNITS = {"time": pb.STEP_UNIT_TIME, "length": pb.STEP_UNIT_LENGTH}
 _DIRECTIONS = {"forward": pb.DIRECTION_FORWARD, "backward": pb.DIRECTION_BACKWARD,
                "both": pb.DIRECTION_BOTH}
-_FRONTS = {"arc_length": pb.FRONT_ADVANCE_ARC_LENGTH, "time": pb.FRONT_ADVANCE_TIME}
+# front= of the surface calls -> the member of the request's front_extent oneof it sets.
+_FRONTS = {"arc_length": "arc_length", "time": "integration_time"}
 _LINE_STYLES = {"tube": pb.LINE_STYLE_TUBE, "line": pb.LINE_STYLE_LINE, "ribbon": pb.LINE_STYLE_RIBBON}
 
 Point = Tuple[float, float, float]
@@ -20,7 +21,8 @@ def choice(table, value: str, field: str) -> int:
     """The enum value for `value` (case-insensitive) or a ClearFlowError naming `field`."""
     key = str(value).lower()
     if key not in table:
-        raise invalid_argument(f"{field} must be one of {', '.join(sorted(table))}, got '{value}'")
+        raise invalid_argument(f"{field} must be one of {', '.join(sorted(table))}, got '{value}'",
+                               field)
     return table[key]
 
 
@@ -29,7 +31,8 @@ def vec3(point, field: str) -> pb.Vec3:
     try:
         x, y, z = (float(c) for c in point)
     except (TypeError, ValueError):
-        raise invalid_argument(f"{field} must be three numbers (x, y, z), got {point!r}") from None
+        raise invalid_argument(f"{field} must be three numbers (x, y, z), got {point!r}",
+                               field) from None
     return pb.Vec3(x=x, y=y, z=z)
 
 
@@ -44,18 +47,21 @@ def integration(step: float = 0.0, integrator: str = "rk4", max_steps: int = 0,
                 max_step: float = 0.0) -> pb.IntegrationParams:
     """IntegrationParams; 0 keeps the server default. The server validates the numbers."""
     if max_steps < 0:
-        raise invalid_argument(f"params.max_steps must be >= 0, got {max_steps}")
+        raise invalid_argument(f"params.max_steps must be >= 0, got {max_steps}",
+                               "params.max_steps")
     return pb.IntegrationParams(
         integrator=choice(_INTEGRATORS, integrator, "params.integrator"),
         step_unit=choice(_STEP_UNITS, step_unit, "params.step_unit"),
-        step=step, max_steps=max_steps, max_length=max_length, max_time=max_time,
+        step_size=step, max_steps=max_steps, max_length=max_length, max_time=max_time,
         terminal_speed=terminal_speed, abs_tolerance=abs_tolerance,
-        rel_tolerance=rel_tolerance, min_step=min_step, max_step=max_step,
+        rel_tolerance=rel_tolerance, min_step_size=min_step, max_step_size=max_step,
         direction=choice(_DIRECTIONS, direction, "params.direction"))
 
 
-def front_advance(value: str) -> int:
-    return choice(_FRONTS, value, "front_advance")
+def front_extent(front: str, length: float) -> dict:
+    """The front_extent oneof of a surface request as keyword arguments: front "arc_length"
+    sets arc_length=length, "time" sets integration_time=length."""
+    return {choice(_FRONTS, front, "front"): length}
 
 
 def line_style(value: str) -> int:
@@ -74,7 +80,7 @@ def floats(values: Optional[Sequence[float]], field: str, count: int):
         return []
     out = [float(v) for v in values]
     if len(out) != count or not all(math.isfinite(v) for v in out):
-        raise invalid_argument(f"{field} must be {count} finite numbers, got {values!r}")
+        raise invalid_argument(f"{field} must be {count} finite numbers, got {values!r}", field)
     return out
 
 

@@ -12,6 +12,7 @@ from typing import Callable, Optional
 
 import grpc
 
+from clearflow import names
 from clearflow.v1 import clearflow_service_pb2 as pb
 
 REQUEST_ID_KEY = "x-request-id"
@@ -35,7 +36,7 @@ def new_request_id() -> str:
 
 
 def from_proto(p: pb.OperationProgress) -> Progress:
-    return Progress(p.request_id, p.method, p.fraction, p.stage, p.done,
+    return Progress(p.request_id, p.method, p.fraction, names.stage(p.stage), p.done,
                     _CODES.get(p.code) if p.done else None, p.message)
 
 

@@ -57,7 +57,8 @@ def item_proto(item, index: int, legend: bool) -> pb.RenderItem:
         item = params.from_dict(RenderItem, item, f"items[{index}]")
     opacity = float(item.opacity)
     if not 0.0 < opacity <= 1.0:
-        raise invalid_argument(f"items[{index}].opacity must be in (0, 1], got {opacity}")
+        raise invalid_argument(f"items[{index}].opacity must be in (0, 1], got {opacity}",
+                               f"items[{index}].opacity")
     return pb.RenderItem(
         object=item.object, color_by=item.color_by, color_map=item.color_map,
         # The wire format uses 0 for opaque; the server rejects values outside (0, 1].

@@ -6,9 +6,14 @@
 """
 from typing import List, Optional
 
-from clearflow import params, results, visibility
+from clearflow import names, params, results, visibility
 from clearflow.results import ObjectInfo, SessionInfo
 from clearflow.v1 import clearflow_service_pb2 as pb
+
+
+def _object_info(o: pb.ObjectInfo) -> ObjectInfo:
+    return ObjectInfo(o.name, names.object_kind(o.kind), o.dataset, o.points, o.lines,
+                      o.triangles, list(o.point_arrays), o.bytes)
 
 
 class Session:
@@ -50,10 +55,10 @@ class Session:
         return SessionInfo(s.name, s.ttl_seconds, s.objects, s.bytes)
 
     def objects(self) -> List[ObjectInfo]:
-        """ListObjects: this session's objects, oldest first."""
-        r = self._client._call("ListObjects", pb.ListObjectsRequest(session=self.name))
-        return [ObjectInfo(o.name, o.kind, o.dataset, o.points, o.lines, o.triangles,
-                           list(o.point_arrays), o.bytes) for o in r.objects]
+        """ListObjects: this session's objects, oldest first (every page)."""
+        objects = self._client._pages("ListObjects", pb.ListObjectsRequest(session=self.name),
+                                      "objects")
+        return [_object_info(o) for o in objects]
 
     def fetch(self, name: str, path: Optional[str] = None) -> bytes:
         """GetObjectGeometry: the object's .vtp bytes (also written to path when given)."""
@@ -116,8 +121,7 @@ class Session:
                 vtp = f.read()
         o = self._client._call("ImportObject", pb.ImportObjectRequest(
             session=self.name, vtp=bytes(vtp), dataset=dataset))
-        return ObjectInfo(o.name, o.kind, o.dataset, o.points, o.lines, o.triangles,
-                          list(o.point_arrays), o.bytes)
+        return _object_info(o)
 
     def interact(self, views, items=None):
         """Interact: a generator of Frames answering an iterable of Views.
