@@ -46,6 +46,17 @@ class CliSuite : public ::testing::Test {
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return r.exit_code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json();
   }
+  // `clearflow --json ...` expected to fail with `exit_code`: the path of the first field
+  // violation in its JSON error on stderr ("" when the error names no field).
+  static std::string CliErrorField(std::vector<std::string> args, int exit_code = 2) {
+    args.insert(args.begin(), "--json");
+    const CommandResult r = Cli(args);
+    EXPECT_EQ(r.exit_code, exit_code) << r.err;
+    const nlohmann::json error = nlohmann::json::parse(r.err, nullptr, false);
+    EXPECT_TRUE(error.is_object()) << "one JSON object on stderr: " << r.err;
+    if (!error.is_object() || !error.contains("field_violations")) return "";
+    return error["field_violations"][0].value("field", "");
+  }
   // A file in the suite's scratch folder.
   static std::string Path(const std::string& name) { return (dir_ / name).string(); }
 

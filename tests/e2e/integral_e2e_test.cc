@@ -64,11 +64,22 @@ TEST_F(IntegralE2eTest, BadStreamlineArgumentsNameTheField) {
   CommandResult r = Cli({"streamlines", "builtin/saddle", "--seeds", Path("one.csv"), "--step",
                          "-1", "--out", Path("x.vtp")});
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find("params.step"), std::string::npos) << r.err;
-  r = Cli({"streamlines", "builtin/saddle", "--seeds", Path("one.csv"), "--max-steps",
-           "2000000000", "--out", Path("x.vtp")});
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find("max_steps"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("params.step_size"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("\n  params.step_size: must be finite and > 0"), std::string::npos)
+      << "plain errors list the field violations: " << r.err;
+  EXPECT_EQ(CliErrorField({"streamlines", "builtin/saddle", "--seeds", Path("one.csv"), "--step",
+                           "-1", "--out", Path("x.vtp")}),
+            "params.step_size");
+  EXPECT_EQ(CliErrorField({"streamlines", "builtin/saddle", "--seeds", Path("one.csv"),
+                           "--max-steps", "2000000000", "--out", Path("x.vtp")}),
+            "params.max_steps");
+  EXPECT_EQ(CliErrorField({"stream-surface", "builtin/saddle", "--seed-line", "0,0,0:1,0,0",
+                           "--length", "-2", "--out", Path("x.vtp")}),
+            "arc_length");
+  EXPECT_EQ(CliErrorField({"stream-surface", "builtin/saddle", "--seed-line", "0,0,0:1,0,0",
+                           "--length", "2", "--front", "time", "--direction", "both", "--out",
+                           Path("x.vtp")}),
+            "params.direction");
   r = Cli({"streamlines", "builtin/saddle", "--seeds", Path("one.csv"), "--attribute", "bogus",
            "--out", Path("x.vtp")});
   EXPECT_NE(r.exit_code, 0);

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "client/cpp/clearflow_client.h"
+#include "common/status/field_violation.h"
 #include "server/render/image.h"
 #include "tests/e2e/cli_suite.h"
 #include "tests/renderer_requirement.h"
@@ -66,6 +67,9 @@ TEST_F(SessionE2eTest, TwoSessionsDoNotSeeEachOthersObjects) {
            Path("cross.png")});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("not in session"), std::string::npos) << r.err;
+  EXPECT_EQ(CliErrorField({"render", "--session", b, "--item", in_a, "--width", "64", "--height",
+                           "64", "--out", Path("cross.png")}),
+            "items[0].object");
 }
 
 TEST_F(SessionE2eTest, RenderWritesPngShowingTheObject) {
@@ -143,12 +147,21 @@ TEST_F(SessionE2eTest, BadRenderRequestsNameTheField) {
                          Path("big.png")});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("8192"), std::string::npos) << r.err;
-  r = Cli({"render", "--session", s, "--item", lines + ":nope", "--out", Path("x.png")});
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find("items[0].color_by"), std::string::npos) << r.err;
+  EXPECT_EQ(CliErrorField({"render", "--session", s, "--item", lines, "--width", "100000",
+                           "--out", Path("big.png")}),
+            "width");
+  EXPECT_EQ(CliErrorField({"render", "--session", s, "--item", lines + ":nope", "--out",
+                           Path("x.png")}),
+            "items[0].color_by");
+  EXPECT_EQ(CliErrorField({"render", "--session", s, "--item", lines, "--item",
+                           lines + ":speed:Blues:1.5", "--out", Path("x.png")}),
+            "items[1].opacity");
   r = Cli({"render", "--session", s, "--item", lines + ":speed:Rainbow", "--out", Path("x.png")});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("YlGnBu"), std::string::npos) << "lists known maps: " << r.err;
+  EXPECT_EQ(CliErrorField({"render", "--session", s, "--item", lines + ":speed:Rainbow", "--out",
+                           Path("x.png")}),
+            "items[0].color_map");
   r = Cli({"render", "--session", s, "--item", s + "/objects/999", "--out", Path("x.png")});
   EXPECT_EQ(r.exit_code, 3) << r.err;
 }
@@ -171,6 +184,8 @@ TEST_F(SessionLimitsE2eTest, SessionCountAndMemoryBudgetsNameTheirFlags) {
   auto third = c.CreateSession(0);
   EXPECT_EQ(third.status().code(), absl::StatusCode::kResourceExhausted);
   EXPECT_NE(third.status().message().find("--max-sessions"), std::string::npos) << third.status();
+  ASSERT_EQ(status::QuotaViolationsOf(third.status()).size(), 1u) << third.status();
+  EXPECT_EQ(status::QuotaViolationsOf(third.status())[0].subject, "--max-sessions");
 
   v1::ComputeStreamlinesRequest request;
   request.set_dataset("builtin/abc");
@@ -187,11 +202,15 @@ TEST_F(SessionLimitsE2eTest, SessionCountAndMemoryBudgetsNameTheirFlags) {
   for (int i = 0; i < 1000 && full.ok(); ++i) full = c.ComputeStreamlines(request).status();
   EXPECT_EQ(full.code(), absl::StatusCode::kResourceExhausted);
   EXPECT_NE(full.message().find("--session-mb"), std::string::npos) << full;
+  ASSERT_FALSE(status::QuotaViolationsOf(full).empty()) << full;
+  EXPECT_EQ(status::QuotaViolationsOf(full)[0].subject, "--session-mb");
   // ...then the same object in session b no longer fits the budget of all sessions.
   request.set_session(b->name());
   const absl::Status total = c.ComputeStreamlines(request).status();
   EXPECT_EQ(total.code(), absl::StatusCode::kResourceExhausted);
   EXPECT_NE(total.message().find("--sessions-mb"), std::string::npos) << total;
+  ASSERT_FALSE(status::QuotaViolationsOf(total).empty()) << total;
+  EXPECT_EQ(status::QuotaViolationsOf(total)[0].subject, "--sessions-mb");
   // Deleting session a frees both its memory and its place.
   ASSERT_TRUE(c.DeleteSession(a->name()).ok());
   EXPECT_TRUE(c.ComputeStreamlines(request).ok());

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "client/cpp/clearflow_client.h"
+#include "common/status/field_violation.h"
 #include "common/io/vtp_writer.h"
 #include "common/visibility/ray_scene.h"
 #include "server/render/image.h"
@@ -167,6 +168,8 @@ TEST_F(VisibilityE2eTest, BadRequestsNameTheFieldAndTheServerKeepsServing) {
   auto no_items = client.ComputeVisibility(empty);
   EXPECT_EQ(no_items.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_NE(no_items.status().message().find("items must name at least one object"), std::string::npos);
+  ASSERT_EQ(status::FieldViolationsOf(no_items.status()).size(), 1u) << no_items.status();
+  EXPECT_EQ(status::FieldViolationsOf(no_items.status())[0].field, "items");
 
   // A non-finite vertex: refused on import, or by ComputeVisibility naming the point.
   mesh::PolyData nan = visibility::testing::Square(Eigen::Vector3f::Zero(), Eigen::Vector3f::UnitX(),

@@ -210,7 +210,7 @@ class Client(FamilyCalls):
         s = self._call("ComputeAttributeStats",
                        pb.ComputeAttributeStatsRequest(dataset=dataset, attribute=attribute,
                                                        time_step=step))
-        return Stats(s.dataset, s.attribute, s.step, s.time, s.count, s.min, s.max, s.mean,
+        return Stats(s.dataset, s.attribute, s.time_step, s.time, s.count, s.min, s.max, s.mean,
                      s.stddev)
 
     def export_field(self, dataset: str, step: int = 0, attributes: Sequence[str] = (),
@@ -253,7 +253,7 @@ class Client(FamilyCalls):
         keep_geometry: with a session, False leaves result.vtp empty (fetch or render later).
 
         INVALID_ARGUMENT for bad parameters (the message names the field, e.g.
-        "params.step"), RESOURCE_EXHAUSTED past the server's seed or vertex budget.
+        "params.step_size"), RESOURCE_EXHAUSTED past the server's seed or vertex budget.
         """
         request = pb.ComputeStreamlinesRequest(
             dataset=dataset, time_step=time_step, seeds=params.seeds(seeds),
