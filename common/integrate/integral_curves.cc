@@ -8,10 +8,10 @@
 #include <memory>
 
 #include "absl/strings/str_cat.h"
-#include "common/status/field_violation.h"
 #include "common/field/trilinear_sampler.h"
 #include "common/integrate/curve_arena.h"
 #include "common/integrate/operation_progress.h"
+#include "common/status/field_violation.h"
 
 namespace clearflow::integrate {
 
@@ -22,9 +22,9 @@ absl::Status CurveParams::Validate() const {
   if (num_threads < 0)
     return status::InvalidField("num_threads", absl::StrCat("must be >= 0, got ", num_threads));
   if (max_total_vertices < 1 || max_total_vertices > kMaxTotalVerticesLimit)
-    return status::InvalidField("max_total_vertices",
-                                absl::StrCat("must be in [1, ", kMaxTotalVerticesLimit,
-                                             "], got ", max_total_vertices));
+    return status::InvalidField(
+        "max_total_vertices",
+        absl::StrCat("must be in [1, ", kMaxTotalVerticesLimit, "], got ", max_total_vertices));
   return absl::OkStatus();
 }
 

@@ -98,12 +98,21 @@ absl::Status WithFieldPrefix(const absl::Status& status, std::string_view prefix
   const std::vector<FieldViolation> violations = FieldViolationsOf(status);
   for (const FieldViolation& v : violations)
     AddFieldViolation(out, FieldViolation{Cat(prefix, v.field), v.description});
-  if (violations.empty() && status.code() == absl::StatusCode::kInvalidArgument) {
+  if (violations.empty()) {
     std::string_view field = prefix;
     while (!field.empty() && (field.back() == '.' || field.back() == ' ' || field.back() == ':'))
       field.remove_suffix(1);
-    AddFieldViolation(out, FieldViolation{std::string(field), std::string(message)});
+    return NameField(out, field);
   }
+  return out;
+}
+
+absl::Status NameField(const absl::Status& status, std::string_view field) {
+  if (status.code() != absl::StatusCode::kInvalidArgument || !FieldViolationsOf(status).empty())
+    return status;
+  absl::Status out = status;
+  const absl::string_view message = status.message();
+  AddFieldViolation(out, {std::string(field), std::string(message.data(), message.size())});
   return out;
 }
 

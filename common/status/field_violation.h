@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "absl/status/statusor.h"
 
 namespace clearflow::status {
 
@@ -50,6 +51,16 @@ void AddQuotaViolation(absl::Status& status, const QuotaViolation& violation);
 // (WithFieldPrefix(s, "params.")). An INVALID_ARGUMENT without violations gets one naming
 // `prefix` less its trailing '.', so the client still learns which part was wrong.
 absl::Status WithFieldPrefix(const absl::Status& status, std::string_view prefix);
+
+// An INVALID_ARGUMENT without violations gets one naming `field`, its message as the
+// description (a dataset the request's `dataset` names is refused: its name escapes the data
+// root, its file is malformed); any other status is returned as it is.
+absl::Status NameField(const absl::Status& status, std::string_view field);
+template <typename T>
+absl::StatusOr<T> NameField(absl::StatusOr<T> result, std::string_view field) {
+  if (result.ok()) return result;
+  return NameField(result.status(), field);
+}
 
 // `status` with `prefix` put before every field path only (the message stays): a stream's
 // sub-request names "seeds[2].x", the stream "live[0].streamlines.seeds[2].x".

@@ -151,10 +151,10 @@ absl::StatusOr<std::shared_ptr<derived::DerivedFields>> DatasetRegistry::Derived
   if (!snapshot.ok()) return snapshot.status();
   const size_t bytes = field::SnapshotBytes(**snapshot);
   if (bytes > options_.derived_cache_bytes)
-    return status::QuotaExceeded("--cache-mb", absl::StrCat(
-        "step ", step, " of '", name, "' holds ", bytes / kMiB,
-        " MiB, more than the whole derived-data cache of ", options_.derived_cache_bytes / kMiB,
-        " MiB (--cache-mb)"));
+    return status::QuotaExceeded(
+        "--cache-mb", absl::StrCat("step ", step, " of '", name, "' holds ", bytes / kMiB,
+                                   " MiB, more than the whole derived-data cache of ",
+                                   options_.derived_cache_bytes / kMiB, " MiB (--cache-mb)"));
   auto fields = std::make_shared<derived::DerivedFields>(*snapshot);
   std::lock_guard<std::mutex> lock(mutex_);
   // Another request may have loaded the same step meanwhile: share its entry.
@@ -186,11 +186,13 @@ absl::StatusOr<std::shared_ptr<const field::PointArray>> DatasetRegistry::Attrib
         extra += AttributeBytes(derived::Attribute::kGradient, points);
       if (extra > 0) {
         if (it->bytes + extra > options_.derived_cache_bytes)
-          return status::QuotaExceeded("--cache-mb", absl::StrCat(
-              "attribute '", std::string(derived::AttributeName(attribute)), "' of '", it->name, "' step ",
-              it->step, " would bring its cached data to ", (it->bytes + extra) / kMiB,
-              " MiB, more than the whole derived-data cache of ",
-              options_.derived_cache_bytes / kMiB, " MiB (--cache-mb)"));
+          return status::QuotaExceeded(
+              "--cache-mb",
+              absl::StrCat("attribute '", std::string(derived::AttributeName(attribute)), "' of '",
+                           it->name, "' step ", it->step, " would bring its cached data to ",
+                           (it->bytes + extra) / kMiB,
+                           " MiB, more than the whole derived-data cache of ",
+                           options_.derived_cache_bytes / kMiB, " MiB (--cache-mb)"));
         // Charged before computing, so concurrent requests see the budget taken.
         it->charged[a] = true;
         it->charged[g] = true;

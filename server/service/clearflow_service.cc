@@ -117,8 +117,8 @@ grpc::Status ClearFlowServiceImpl::GetDataset(grpc::ServerContext* context,
 absl::Status ClearFlowServiceImpl::HandleGetDataset(const v1::GetDatasetRequest& request,
                                                     v1::Dataset& response, Call* call) {
   RETURN_IF_ERROR(Stage(call, "load", 0, 0.9));
-  ASSIGN_OR_RETURN(auto series, registry_.Open(request.name()));
-  ASSIGN_OR_RETURN(std::string format, registry_.Format(request.name()));
+  ASSIGN_OR_RETURN(auto series, status::NameField(registry_.Open(request.name()), "name"));
+  ASSIGN_OR_RETURN(std::string format, status::NameField(registry_.Format(request.name()), "name"));
   ASSIGN_OR_RETURN(auto first, series->Load(0));
   RETURN_IF_ERROR(Stage(call, "describe", 0.9, 1));
   const field::UniformGrid& grid = first->grid;
@@ -173,13 +173,14 @@ absl::Status ClearFlowServiceImpl::HandleStats(const v1::ComputeAttributeStatsRe
     return status::InvalidField("attribute", "is required (e.g. 'q')");
   ASSIGN_OR_RETURN(derived::Attribute attribute, derived::AttributeFromName(request.attribute()));
   if (derived::AttributeKind(attribute) != field::ArrayKind::kScalar)
-    return status::InvalidField(
-        "attribute", "is not a scalar; statistics need a scalar",
-        absl::StrCat("attribute '", request.attribute(),
-                     "' is not a scalar; statistics need a scalar"));
+    return status::InvalidField("attribute", "is not a scalar; statistics need a scalar",
+                                absl::StrCat("attribute '", request.attribute(),
+                                             "' is not a scalar; statistics need a scalar"));
   const auto start = std::chrono::steady_clock::now();
   RETURN_IF_ERROR(Stage(call, "load", 0, 0.3));
-  ASSIGN_OR_RETURN(auto fields, registry_.Derived(request.dataset(), request.time_step()));
+  ASSIGN_OR_RETURN(
+      auto fields,
+      status::NameField(registry_.Derived(request.dataset(), request.time_step()), "dataset"));
   RETURN_IF_ERROR(Stage(call, "derive", 0.3, 0.9));
   ASSIGN_OR_RETURN(auto values, registry_.Attribute(fields, attribute));
   RETURN_IF_ERROR(Stage(call, "stats", 0.9, 1));

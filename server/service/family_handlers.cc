@@ -120,7 +120,7 @@ absl::Status ClearFlowServiceImpl::HandlePathlines(const v1::ComputePathlinesReq
   ASSIGN_OR_RETURN(std::vector<math::Vec3> seeds, SeedsFromProto(request.seeds(), "seeds"));
   ASSIGN_OR_RETURN(integrate::CurveParams params, FromProto(request.params()));
   RETURN_IF_ERROR(CheckSession(sessions_, request.session()));
-  ASSIGN_OR_RETURN(auto series, registry_.Open(request.dataset()));
+  ASSIGN_OR_RETURN(auto series, status::NameField(registry_.Open(request.dataset()), "dataset"));
   const TimeRange range = RangeOf(*series);
   ASSIGN_OR_RETURN(params.seed_time,
                    SeedTime(request.has_seed_time(), request.seed_time(), range));
@@ -154,7 +154,7 @@ absl::Status ClearFlowServiceImpl::HandlePathSurface(const v1::ComputePathSurfac
   ASSIGN_OR_RETURN(surface::StreamSurfaceParams params,
                    FrontParams(request.params(), FrontExtentOf(request), line.curve));
   RETURN_IF_ERROR(CheckSession(sessions_, request.session()));
-  ASSIGN_OR_RETURN(auto series, registry_.Open(request.dataset()));
+  ASSIGN_OR_RETURN(auto series, status::NameField(registry_.Open(request.dataset()), "dataset"));
   const TimeRange range = RangeOf(*series);
   ASSIGN_OR_RETURN(params.seed_time,
                    SeedTime(request.has_seed_time(), request.seed_time(), range));
@@ -192,7 +192,7 @@ absl::Status ClearFlowServiceImpl::HandleStreaklines(const v1::ComputeStreakline
   integrate::FamilyParams params;
   ASSIGN_OR_RETURN(params.integrator, FamilyIntegrator(request.params()));
   RETURN_IF_ERROR(CheckSession(sessions_, request.session()));
-  ASSIGN_OR_RETURN(auto series, registry_.Open(request.dataset()));
+  ASSIGN_OR_RETURN(auto series, status::NameField(registry_.Open(request.dataset()), "dataset"));
   const TimeRange range = RangeOf(*series);
   ASSIGN_OR_RETURN(params.release_times, TimesFromProto(request.release_times(), "release_times",
                                                         range));
@@ -229,7 +229,7 @@ absl::Status ClearFlowServiceImpl::HandleTimelines(const v1::ComputeTimelinesReq
   integrate::FamilyParams params;
   ASSIGN_OR_RETURN(params.integrator, FamilyIntegrator(request.params()));
   RETURN_IF_ERROR(CheckSession(sessions_, request.session()));
-  ASSIGN_OR_RETURN(auto series, registry_.Open(request.dataset()));
+  ASSIGN_OR_RETURN(auto series, status::NameField(registry_.Open(request.dataset()), "dataset"));
   const TimeRange range = RangeOf(*series);
   ASSIGN_OR_RETURN(double seed_time,
                    SeedTime(request.has_seed_time(), request.seed_time(), range));
@@ -262,7 +262,7 @@ absl::Status ClearFlowServiceImpl::HandleStreakSurfaces(
   ASSIGN_OR_RETURN(params.integrator, FamilyIntegrator(request.params()));
   ASSIGN_OR_RETURN(params.refinement, Refinement(request.max_edge_length()));
   RETURN_IF_ERROR(CheckSession(sessions_, request.session()));
-  ASSIGN_OR_RETURN(auto series, registry_.Open(request.dataset()));
+  ASSIGN_OR_RETURN(auto series, status::NameField(registry_.Open(request.dataset()), "dataset"));
   const TimeRange range = RangeOf(*series);
   ASSIGN_OR_RETURN(params.release_times, TimesFromProto(request.release_times(), "release_times",
                                                         range));
@@ -292,7 +292,7 @@ absl::Status ClearFlowServiceImpl::HandleTimeSurfaces(const v1::ComputeTimeSurfa
   ASSIGN_OR_RETURN(params.integrator, FamilyIntegrator(request.params()));
   ASSIGN_OR_RETURN(params.refinement, Refinement(request.max_edge_length()));
   RETURN_IF_ERROR(CheckSession(sessions_, request.session()));
-  ASSIGN_OR_RETURN(auto series, registry_.Open(request.dataset()));
+  ASSIGN_OR_RETURN(auto series, status::NameField(registry_.Open(request.dataset()), "dataset"));
   const TimeRange range = RangeOf(*series);
   ASSIGN_OR_RETURN(params.seed_time,
                    SeedTime(request.has_seed_time(), request.seed_time(), range));

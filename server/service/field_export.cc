@@ -4,6 +4,7 @@
 #include "absl/strings/str_cat.h"
 #include "common/derived/attributes.h"
 #include "common/io/vti_writer.h"
+#include "common/status/field_violation.h"
 #include "common/status/status_macros.h"
 #include "server/service/clearflow_service.h"
 #include "server/service/guarded.h"
@@ -31,7 +32,9 @@ absl::Status ClearFlowServiceImpl::HandleExportField(const v1::ExportFieldReques
     return absl::InvalidArgumentError(
         "omit_source_arrays needs at least one entry in attributes, or the file would be empty");
   RETURN_IF_ERROR(Stage(call, "load", 0, 0.2));
-  ASSIGN_OR_RETURN(auto fields, registry_.Derived(request.dataset(), request.time_step()));
+  ASSIGN_OR_RETURN(
+      auto fields,
+      status::NameField(registry_.Derived(request.dataset(), request.time_step()), "dataset"));
   RETURN_IF_ERROR(Stage(call, "derive", 0.2, 0.5));
   const field::Snapshot& source = *fields->snapshot();
   // Copy the grid and the arrays to write; the cached snapshot stays untouched.

@@ -62,7 +62,9 @@ absl::Status ClearFlowServiceImpl::HandleStreamlines(const v1::ComputeStreamline
   ASSIGN_OR_RETURN(integrate::CurveParams params, FromProto(request.params()));
   if (!request.session().empty()) RETURN_IF_ERROR(sessions_.Get(request.session()).status());
   RETURN_IF_ERROR(Stage(call, "load", 0, 0.05));
-  ASSIGN_OR_RETURN(auto fields, registry_.Derived(request.dataset(), request.time_step()));
+  ASSIGN_OR_RETURN(
+      auto fields,
+      status::NameField(registry_.Derived(request.dataset(), request.time_step()), "dataset"));
   ASSIGN_OR_RETURN(auto source, integrate::SteadyVelocitySource::Make(fields->snapshot()));
   RETURN_IF_ERROR(Stage(call, "derive", 0.05, 0.1));
   std::vector<std::shared_ptr<const field::PointArray>> keep;
@@ -108,7 +110,9 @@ absl::Status ClearFlowServiceImpl::HandleStreamSurface(
   if (!request.session().empty()) RETURN_IF_ERROR(sessions_.Get(request.session()).status());
 
   RETURN_IF_ERROR(Stage(call, "load", 0, 0.05));
-  ASSIGN_OR_RETURN(auto fields, registry_.Derived(request.dataset(), request.time_step()));
+  ASSIGN_OR_RETURN(
+      auto fields,
+      status::NameField(registry_.Derived(request.dataset(), request.time_step()), "dataset"));
   ASSIGN_OR_RETURN(auto source, integrate::SteadyVelocitySource::Make(fields->snapshot()));
   params.seed_time = fields->snapshot()->time;
   RETURN_IF_ERROR(Stage(call, "derive", 0.05, 0.1));

@@ -124,12 +124,13 @@ using LiveMap = std::map<std::string, LiveState>;
 
 absl::Status CheckLiveId(const std::string& id) {
   if (id.empty() || id.size() > 64)
-    return status::InvalidField("id", absl::StrCat("must have 1 to 64 characters, got ", id.size()));
+    return status::InvalidField("id",
+                                absl::StrCat("must have 1 to 64 characters, got ", id.size()));
   for (char ch : id)
     if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-'))
-      return status::InvalidField("id", "may only hold letters, digits, '_' and '-'",
-                                  absl::StrCat("id '", id,
-                                               "' may only hold letters, digits, '_' and '-'"));
+      return status::InvalidField(
+          "id", "may only hold letters, digits, '_' and '-'",
+          absl::StrCat("id '", id, "' may only hold letters, digits, '_' and '-'"));
   return absl::OkStatus();
 }
 
@@ -554,9 +555,8 @@ grpc::ServerBidiReactor<v1::InteractRequest, v1::Frame>* ClearFlowServiceImpl::I
     refusal = id.status();
   else if (!admitted)
     refusal = status::QuotaExceeded(
-        "--max-streams",
-        absl::StrCat("the server has the maximum of ", max_streams_,
-                     " interactive streams open (--max-streams); close one"));
+        "--max-streams", absl::StrCat("the server has the maximum of ", max_streams_,
+                                      " interactive streams open (--max-streams); close one"));
   else if (!renderer_)
     refusal = absl::UnavailableError(
         absl::StrCat("this server has no EGL renderer: ", renderer_error_));

@@ -1,7 +1,7 @@
 // WatchOperation and CancelOperation: follow or stop a request by its x-request-id.
-#include <chrono>
-
 #include <grpcpp/server_context.h>
+
+#include <chrono>
 
 #include "absl/strings/str_cat.h"
 #include "common/status/field_violation.h"

@@ -33,11 +33,10 @@ absl::StatusOr<std::string> DecodePageToken(std::string_view token, std::string_
   std::string plain;
   const std::string prefix = std::string(list) + kSeparator;
   if (!absl::WebSafeBase64Unescape(absl::string_view(token.data(), token.size()), &plain) ||
-      plain.size() <= prefix.size() ||
-      plain.compare(0, prefix.size(), prefix) != 0)
-    return status::InvalidField(
-        "page_token", "is not a next_page_token of this list (pass it back unchanged, or "
-                      "leave it empty for the first page)");
+      plain.size() <= prefix.size() || plain.compare(0, prefix.size(), prefix) != 0)
+    return status::InvalidField("page_token",
+                                "is not a next_page_token of this list (pass it back unchanged, or "
+                                "leave it empty for the first page)");
   return plain.substr(prefix.size());
 }
 

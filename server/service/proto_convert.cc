@@ -6,9 +6,9 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "common/status/field_violation.h"
 #include "common/status/status_macros.h"
 #include "server/service/enum_convert.h"
-#include "common/status/field_violation.h"
 
 namespace clearflow::server {
 namespace {
@@ -31,10 +31,9 @@ absl::StatusOr<math::Vec3> FromProto(const v1::Vec3& v, const std::string& field
   static constexpr const char* kAxes[] = {"x", "y", "z"};
   for (int a = 0; a < 3; ++a)
     if (!std::isfinite(p[a]))
-      return status::InvalidField(absl::StrCat(field, ".", kAxes[a]),
-                                  absl::StrCat("must be finite, got ", p[a]),
-                                  absl::StrCat(field, " must have finite coordinates (",
-                                               kAxes[a], " = ", p[a], ")"));
+      return status::InvalidField(
+          absl::StrCat(field, ".", kAxes[a]), absl::StrCat("must be finite, got ", p[a]),
+          absl::StrCat(field, " must have finite coordinates (", kAxes[a], " = ", p[a], ")"));
   return p;
 }
 
@@ -70,9 +69,9 @@ absl::StatusOr<integrate::CurveParams> FromProto(const v1::IntegrationParams& pa
     return s;
   if (params.max_steps() > 0) {
     if (params.max_steps() > uint32_t(integrate::kMaxStepsLimit))
-      return status::InvalidField("params.max_steps",
-                                  absl::StrCat("must be <= ", integrate::kMaxStepsLimit,
-                                               ", got ", params.max_steps()));
+      return status::InvalidField(
+          "params.max_steps",
+          absl::StrCat("must be <= ", integrate::kMaxStepsLimit, ", got ", params.max_steps()));
     ip.max_steps = params.max_steps();
   }
   if (absl::Status s = TakePositive(params.max_length(), "max_length", &ip.max_length); !s.ok())
@@ -96,10 +95,8 @@ absl::StatusOr<integrate::CurveParams> FromProto(const v1::IntegrationParams& pa
     return s;
   if (ip.method == integrate::Method::kRK45) {
     // Keep the defaults consistent with a user-chosen initial step.
-    if (params.min_step_size() == 0.0)
-      ip.min_step_size = std::min(ip.min_step_size, ip.step_size);
-    if (params.max_step_size() == 0.0)
-      ip.max_step_size = std::max(ip.max_step_size, ip.step_size);
+    if (params.min_step_size() == 0.0) ip.min_step_size = std::min(ip.min_step_size, ip.step_size);
+    if (params.max_step_size() == 0.0) ip.max_step_size = std::max(ip.max_step_size, ip.step_size);
   }
   // Validate() names the members, which are the proto's field names under params.
   if (absl::Status s = out.Validate(); !s.ok()) return status::WithFieldPrefix(s, "params.");
@@ -116,9 +113,9 @@ absl::StatusOr<std::vector<math::Vec3>> SeedsFromProto(
     const google::protobuf::RepeatedPtrField<v1::Vec3>& seeds, const std::string& field) {
   if (seeds.empty()) return status::InvalidField(field, "must hold at least 1 point");
   if (seeds.size() > integrate::kMaxSeeds)
-    return status::QuotaExceeded(field, absl::StrCat(field, " holds ", seeds.size(),
-                                                     " points, above the limit of ",
-                                                     integrate::kMaxSeeds));
+    return status::QuotaExceeded(
+        field, absl::StrCat(field, " holds ", seeds.size(), " points, above the limit of ",
+                            integrate::kMaxSeeds));
   std::vector<math::Vec3> out;
   out.reserve(size_t(seeds.size()));
   for (int i = 0; i < seeds.size(); ++i) {
@@ -136,12 +133,12 @@ TimeRange RangeOf(const field::TimeSeries& series) {
 namespace {
 
 absl::Status CheckTime(double t, const std::string& field, const TimeRange& range) {
-  if (!std::isfinite(t)) return status::InvalidField(field, absl::StrCat("must be finite, got ", t));
+  if (!std::isfinite(t))
+    return status::InvalidField(field, absl::StrCat("must be finite, got ", t));
   if (!range.steady && (t < range.start || t > range.end))
     return status::InvalidField(
-        field,
-        absl::StrCat("= ", t, " is outside the dataset's time range [", range.start, ", ",
-                     range.end, "]"));
+        field, absl::StrCat("= ", t, " is outside the dataset's time range [", range.start, ", ",
+                            range.end, "]"));
   return absl::OkStatus();
 }
 
@@ -159,13 +156,13 @@ absl::StatusOr<std::vector<double>> TimesFromProto(const v1::TimeList& list,
   std::vector<double> out;
   if (list.times_size() > 0) {
     if (list.count() != 0 || list.start() != 0 || list.end() != 0)
-      return status::InvalidField(field, "gives both times and start/end/count: give one",
-                                  absl::StrCat(field, ": give either times or start/end/count, not both"));
+      return status::InvalidField(
+          field, "gives both times and start/end/count: give one",
+          absl::StrCat(field, ": give either times or start/end/count, not both"));
     if (list.times_size() > kMaxFamilyTimes)
       return status::InvalidField(
           absl::StrCat(field, ".times"),
-          absl::StrCat("holds ", list.times_size(), " times, above the limit of ",
-                       kMaxFamilyTimes),
+          absl::StrCat("holds ", list.times_size(), " times, above the limit of ", kMaxFamilyTimes),
           absl::StrCat(field, " holds ", list.times_size(), " times, above the limit of ",
                        kMaxFamilyTimes));
     out.assign(list.times().begin(), list.times().end());
@@ -174,16 +171,16 @@ absl::StatusOr<std::vector<double>> TimesFromProto(const v1::TimeList& list,
       return status::InvalidField(
           field, "is required: a list of times, or start/end/count with count >= 1");
     if (list.count() > uint32_t(kMaxFamilyTimes))
-      return status::InvalidField(absl::StrCat(field, ".count"),
-                                  absl::StrCat("must be <= ", kMaxFamilyTimes, ", got ",
-                                               list.count()));
+      return status::InvalidField(
+          absl::StrCat(field, ".count"),
+          absl::StrCat("must be <= ", kMaxFamilyTimes, ", got ", list.count()));
     if (absl::Status s = CheckTime(list.start(), field + ".start", range); !s.ok()) return s;
     if (absl::Status s = CheckTime(list.end(), field + ".end", range); !s.ok()) return s;
     if (list.count() > 1 && !(list.end() > list.start()))
-      return status::InvalidField(absl::StrCat(field, ".end"),
-                                  absl::StrCat("must be > ", field,
-                                               ".start when count > 1, got start ",
-                                               list.start(), ", end ", list.end()));
+      return status::InvalidField(
+          absl::StrCat(field, ".end"),
+          absl::StrCat("must be > ", field, ".start when count > 1, got start ", list.start(),
+                       ", end ", list.end()));
     const int n = int(list.count());
     for (int k = 0; k < n; ++k)
       out.push_back(k + 1 == n && n > 1
@@ -221,9 +218,9 @@ absl::StatusOr<SeedLine> SeedLineFromProto(const v1::Vec3& start, const v1::Vec3
   if (!b.ok()) return b.status();
   const int n = seed_points == 0 ? 100 : int(std::min<uint32_t>(seed_points, 1u << 30));
   if (n < 2 || n > surface::kMaxSeedSamples)
-    return status::InvalidField("seed_points", absl::StrCat("must be in [2, ",
-                                                            surface::kMaxSeedSamples, "], got ",
-                                                            seed_points));
+    return status::InvalidField(
+        "seed_points",
+        absl::StrCat("must be in [2, ", surface::kMaxSeedSamples, "], got ", seed_points));
   if ((*b - *a).norm() == 0.0)
     return status::InvalidField("seed_end", "must differ from seed_start (a zero-length line)",
                                 "seed_start and seed_end must differ (a zero-length line)");
@@ -256,9 +253,9 @@ absl::StatusOr<surface::StreamSurfaceParams> FrontParams(const v1::IntegrationPa
   // Fronts are spaced by the step; the sub-steps of a front use the same size and unit.
   const double front_step = proto.step_size() > 0 ? proto.step_size() : 0.05;
   if (extent.amount / front_step > double(surface::kMaxFronts))
-    return status::InvalidField(
-        extent.field, absl::StrCat("/ params.step_size = ", extent.amount / front_step,
-                                   " fronts, above the limit of ", surface::kMaxFronts));
+    return status::InvalidField(extent.field,
+                                absl::StrCat("/ params.step_size = ", extent.amount / front_step,
+                                             " fronts, above the limit of ", surface::kMaxFronts));
   params.front_advance = extent.advance;
   if (extent.advance == surface::FrontAdvance::kArcLength) {
     params.front_step_length = front_step;

@@ -7,8 +7,8 @@
 
 #include "absl/status/statusor.h"
 #include "clearflow/v1/clearflow_service.pb.h"
-#include "common/integrate/integral_curves.h"
 #include "common/field/time_series.h"
+#include "common/integrate/integral_curves.h"
 #include "common/math/vec3.h"
 #include "common/mesh/poly_data.h"
 #include "common/surface/seeding.h"

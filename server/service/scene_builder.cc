@@ -21,9 +21,8 @@ absl::StatusOr<render::ColorMapId> ParseColorMap(const std::string& name, int it
     if (name == n) return id;
     absl::StrAppend(&known, known.empty() ? "" : ", ", std::string(n));
   }
-  return status::InvalidField(
-      absl::StrCat("items[", item, "].color_map"),
-      absl::StrCat("'", name, "' is unknown; known: ", known));
+  return status::InvalidField(absl::StrCat("items[", item, "].color_map"),
+                              absl::StrCat("'", name, "' is unknown; known: ", known));
 }
 
 // One scalar per point: the component for scalars, the magnitude otherwise.
@@ -38,8 +37,8 @@ absl::StatusOr<std::vector<float>> PointScalars(const SessionObject& object,
         absl::StrCat("items[", item, "].color_by"),
         absl::StrCat("names no point array of object '", object.name, "' ('", array_name,
                      "'); it has: ", known),
-        absl::StrCat("items[", item, "].color_by: object '", object.name,
-                     "' has no point array '", array_name, "'; it has: ", known));
+        absl::StrCat("items[", item, "].color_by: object '", object.name, "' has no point array '",
+                     array_name, "'; it has: ", known));
   }
   std::vector<float> out(size_t(object.geometry.NumPoints()));
   const int nc = array->components;
@@ -78,8 +77,7 @@ absl::StatusOr<std::pair<int, int>> ImageSize(uint32_t w, uint32_t h) {
         w > uint32_t(max_side) ? "width" : "height",
         absl::StrCat("must be in [1, ", max_side, "] (0 = ", w > uint32_t(max_side) ? 1024 : 768,
                      "), got ", w > uint32_t(max_side) ? w : h),
-        absl::StrCat("width and height must be in [1, ", max_side, "], got ", width, "x",
-                     height));
+        absl::StrCat("width and height must be in [1, ", max_side, "], got ", width, "x", height));
   return std::pair<int, int>(width, height);
 }
 
@@ -120,15 +118,14 @@ absl::StatusOr<render::Scene> BuildScene(SessionStore& sessions, const std::stri
     }
     const double opacity = item.opacity() == 0 ? 1.0 : item.opacity();
     if (!(opacity > 0 && opacity <= 1))
-      return status::InvalidField(absl::StrCat("items[", i, "].opacity"),
-                                  absl::StrCat("must be in (0, 1] (0 = opaque), got ",
-                                               item.opacity()),
-                                  absl::StrCat("items[", i, "].opacity must be in (0, 1], got ",
-                                               item.opacity()));
+      return status::InvalidField(
+          absl::StrCat("items[", i, "].opacity"),
+          absl::StrCat("must be in (0, 1] (0 = opaque), got ", item.opacity()),
+          absl::StrCat("items[", i, "].opacity must be in (0, 1], got ", item.opacity()));
     if (!(item.line_width() >= 0 && std::isfinite(item.line_width())))
-      return status::InvalidField(absl::StrCat("items[", i, "].line_width"),
-                                  absl::StrCat("must be finite and >= 0 (0 = automatic), got ",
-                                               item.line_width()));
+      return status::InvalidField(
+          absl::StrCat("items[", i, "].line_width"),
+          absl::StrCat("must be finite and >= 0 (0 = automatic), got ", item.line_width()));
     render::Coloring coloring;
     coloring.color_map = map;
     if (item.color_size() == 3)
@@ -179,11 +176,11 @@ absl::StatusOr<render::Scene> BuildScene(SessionStore& sessions, const std::stri
       const v1::LineStyle style = item.line_style();
       if (style != v1::LINE_STYLE_UNSPECIFIED && style != v1::LINE_STYLE_TUBE && style != v1::LINE_STYLE_LINE &&
           style != v1::LINE_STYLE_RIBBON)
-        return status::InvalidField(absl::StrCat("items[", i, "].line_style"),
-                                    absl::StrCat(int(style),
-                                                 " is not one of TUBE (1), LINE (2), RIBBON (3)"),
-                                    absl::StrCat("items[", i, "].line_style ", int(style),
-                                                 " is not one of TUBE (1), LINE (2), RIBBON (3)"));
+        return status::InvalidField(
+            absl::StrCat("items[", i, "].line_style"),
+            absl::StrCat(int(style), " is not one of TUBE (1), LINE (2), RIBBON (3)"),
+            absl::StrCat("items[", i, "].line_style ", int(style),
+                         " is not one of TUBE (1), LINE (2), RIBBON (3)"));
       const bool ribbon = style == v1::LINE_STYLE_RIBBON, lit_line = style == v1::LINE_STYLE_LINE;
       lines.style = ribbon ? render::LineStyle::kRibbon : lit_line ? render::LineStyle::kLitLine : render::LineStyle::kTube;
       lines.width = item.line_width() > 0 ? float(item.line_width())

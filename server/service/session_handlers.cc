@@ -3,8 +3,8 @@
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
-#include "common/status/field_violation.h"
 #include "common/io/vtp_writer.h"
+#include "common/status/field_violation.h"
 #include "common/status/status_macros.h"
 #include "server/service/clearflow_service.h"
 #include "server/service/guarded.h"
@@ -69,24 +69,24 @@ grpc::Status ClearFlowServiceImpl::DeleteSession(grpc::ServerContext* context,
 grpc::Status ClearFlowServiceImpl::ListObjects(grpc::ServerContext* context,
                                                const v1::ListObjectsRequest* request,
                                                v1::ListObjectsResponse* response) {
-  return Serve(context, {"ListObjects", request->session(), ""}, response,
-               [&](Call&) -> absl::Status {
-    ASSIGN_OR_RETURN(const int page_size, PageSize(request->page_size()));
-    const std::string list = absl::StrCat("objects:", request->session());
-    ASSIGN_OR_RETURN(const std::string after, DecodePageToken(request->page_token(), list));
-    uint64_t last = 0;  // the ordinal of the previous page's last object
-    if (!after.empty() && !absl::SimpleAtoi(after, &last))
-      return status::InvalidField("page_token", "is not a next_page_token of this session");
-    ASSIGN_OR_RETURN(auto objects, sessions_.ListObjects(request->session()));
-    // Ordinals, not positions: objects deleted between pages shift nothing.
-    auto it = std::upper_bound(objects.begin(), objects.end(), last,
-                               [](uint64_t n, const auto& o) { return n < o->ordinal; });
-    for (int n = 0; it != objects.end() && n < page_size; ++it, ++n)
-      ToProto(**it, *response->add_objects());
-    if (it != objects.end())  // the page is full (page_size >= 1), so it - 1 is on it
-      response->set_next_page_token(EncodePageToken(list, absl::StrCat((*(it - 1))->ordinal)));
-    return absl::OkStatus();
-  });
+  return Serve(
+      context, {"ListObjects", request->session(), ""}, response, [&](Call&) -> absl::Status {
+        ASSIGN_OR_RETURN(const int page_size, PageSize(request->page_size()));
+        const std::string list = absl::StrCat("objects:", request->session());
+        ASSIGN_OR_RETURN(const std::string after, DecodePageToken(request->page_token(), list));
+        uint64_t last = 0;  // the ordinal of the previous page's last object
+        if (!after.empty() && !absl::SimpleAtoi(after, &last))
+          return status::InvalidField("page_token", "is not a next_page_token of this session");
+        ASSIGN_OR_RETURN(auto objects, sessions_.ListObjects(request->session()));
+        // Ordinals, not positions: objects deleted between pages shift nothing.
+        auto it = std::upper_bound(objects.begin(), objects.end(), last,
+                                   [](uint64_t n, const auto& o) { return n < o->ordinal; });
+        for (int n = 0; it != objects.end() && n < page_size; ++it, ++n)
+          ToProto(**it, *response->add_objects());
+        if (it != objects.end())  // the page is full (page_size >= 1), so it - 1 is on it
+          response->set_next_page_token(EncodePageToken(list, absl::StrCat((*(it - 1))->ordinal)));
+        return absl::OkStatus();
+      });
 }
 
 grpc::Status ClearFlowServiceImpl::GetObjectGeometry(grpc::ServerContext* context,

@@ -46,7 +46,8 @@ absl::StatusOr<v1::Camera> ToRenderCamera(const v1::VisibilityCamera& c) {
     camera.mutable_pivot()->set_z(c.pivot(2));
   } else if (c.pivot_size() != 0) {
     return status::InvalidField(
-        "camera.pivot", absl::StrCat("must have 3 entries (x, y, z) or none, got ", c.pivot_size()));
+        "camera.pivot",
+        absl::StrCat("must have 3 entries (x, y, z) or none, got ", c.pivot_size()));
   }
   return camera;
 }
@@ -91,23 +92,22 @@ absl::Status ClearFlowServiceImpl::HandleVisibility(const v1::ComputeVisibilityR
     return status::InvalidField("items", "must name at least one object");
   const uint32_t views = request.has_views() ? request.views() : 1;
   if (request.has_views() && (views < 1 || views > kMaxViews))
-    return status::InvalidField("views",
-                                absl::StrCat("must be in [1, ", kMaxViews, "], got ", request.views()));
+    return status::InvalidField(
+        "views", absl::StrCat("must be in [1, ", kMaxViews, "], got ", request.views()));
   const uint64_t pixels = uint64_t(views) * uint64_t(width) * uint64_t(height);
   if (pixels > kMaxPixelsPerRequest)
-    return status::InvalidField(request.has_views() ? "views" : "width",
-                                absl::StrCat("x width x height = ", pixels,
-                                             " pixels, above the limit of ", kMaxPixelsPerRequest,
-                                             " per request"),
-                                absl::StrCat("views x width x height = ", views, " x ", width, " x ",
-                                             height, " = ", pixels, " pixels, above the limit of ",
-                                             kMaxPixelsPerRequest, " per request"));
+    return status::InvalidField(
+        request.has_views() ? "views" : "width",
+        absl::StrCat("x width x height = ", pixels, " pixels, above the limit of ",
+                     kMaxPixelsPerRequest, " per request"),
+        absl::StrCat("views x width x height = ", views, " x ", width, " x ", height, " = ", pixels,
+                     " pixels, above the limit of ", kMaxPixelsPerRequest, " per request"));
   const v1::VisibilityCurves curves = request.curves();
   if (curves != v1::VISIBILITY_CURVES_UNSPECIFIED && curves != v1::VISIBILITY_CURVES_TUBES &&
       curves != v1::VISIBILITY_CURVES_SKIP)
-    return status::InvalidField("curves",
-                                absl::StrCat(int(curves), " is not one of TUBES (1), SKIP (2)"),
-                                absl::StrCat("curves ", int(curves), " is not one of TUBES (1), SKIP (2)"));
+    return status::InvalidField(
+        "curves", absl::StrCat(int(curves), " is not one of TUBES (1), SKIP (2)"),
+        absl::StrCat("curves ", int(curves), " is not one of TUBES (1), SKIP (2)"));
   if (!(std::isfinite(request.line_width()) && request.line_width() >= 0))
     return status::InvalidField(
         "line_width",
@@ -129,8 +129,9 @@ absl::Status ClearFlowServiceImpl::HandleVisibility(const v1::ComputeVisibilityR
       return absl::Status(object.status().code(), message);
     }
     if (!request.session().empty() && name.rfind(request.session() + "/", 0) != 0)
-      return status::InvalidField(field, absl::StrCat("'", name, "' is not in session ", request.session()),
-                                  absl::StrCat(field, " '", name, "' is not in session ", request.session()));
+      return status::InvalidField(
+          field, absl::StrCat("'", name, "' is not in session ", request.session()),
+          absl::StrCat(field, " '", name, "' is not in session ", request.session()));
     objects.push_back(*object);
     items.push_back({name, &(*object)->geometry});
     names.push_back(name);

@@ -1,7 +1,6 @@
 #include "server/service/worker_pool.h"
 
 #include <boost/asio/post.hpp>
-
 #include <exception>
 #include <future>
 #include <thread>

@@ -40,9 +40,9 @@ SessionInfo SessionStore::InfoOf(const Session& s) {
 
 absl::StatusOr<SessionInfo> SessionStore::Create(std::chrono::seconds ttl) {
   if (ttl.count() < 0 || ttl > options_.max_ttl)
-    return status::InvalidField("ttl_seconds", absl::StrCat("must be in [0, ",
-                                                            options_.max_ttl.count(), "], got ",
-                                                            ttl.count()));
+    return status::InvalidField(
+        "ttl_seconds",
+        absl::StrCat("must be in [0, ", options_.max_ttl.count(), "], got ", ttl.count()));
   if (ttl.count() == 0) ttl = options_.default_ttl;
   std::lock_guard<std::mutex> lock(mutex_);
   if (sessions_.size() >= options_.max_sessions)
@@ -96,17 +96,21 @@ absl::StatusOr<std::string> SessionStore::AddObject(absl::string_view session, s
   if (!found.ok()) return found.status();
   Session& s = **found;
   if (s.objects.size() >= options_.max_objects_per_session)
-    return status::QuotaExceeded(
-        "objects per session", absl::StrCat("session holds the maximum of ",
-                                            options_.max_objects_per_session, " objects"));
+    return status::QuotaExceeded("objects per session",
+                                 absl::StrCat("session holds the maximum of ",
+                                              options_.max_objects_per_session, " objects"));
   if (s.bytes + bytes > options_.per_session_bytes)
-    return status::QuotaExceeded("--session-mb", absl::StrCat(
-        "object of ", bytes, " bytes does not fit the session budget of ",
-        options_.per_session_bytes, " bytes (--session-mb; ", s.bytes, " in use); delete objects first"));
+    return status::QuotaExceeded(
+        "--session-mb",
+        absl::StrCat("object of ", bytes, " bytes does not fit the session budget of ",
+                     options_.per_session_bytes, " bytes (--session-mb; ", s.bytes,
+                     " in use); delete objects first"));
   if (total_bytes_ + bytes > options_.total_bytes)
-    return status::QuotaExceeded("--sessions-mb", absl::StrCat(
-        "object of ", bytes, " bytes does not fit the budget of all sessions together of ",
-        options_.total_bytes, " bytes (--sessions-mb; ", total_bytes_, " in use)"));
+    return status::QuotaExceeded(
+        "--sessions-mb",
+        absl::StrCat("object of ", bytes,
+                     " bytes does not fit the budget of all sessions together of ",
+                     options_.total_bytes, " bytes (--sessions-mb; ", total_bytes_, " in use)"));
   auto object = std::make_shared<SessionObject>();
   object->ordinal = s.next_object++;
   object->name = absl::StrCat(s.name, kObjectsInfix, object->ordinal);

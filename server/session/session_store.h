@@ -20,7 +20,7 @@
 namespace clearflow::server {
 
 struct SessionObject {
-  std::string name;     // sessions/{session}/objects/{ordinal}
+  std::string name;      // sessions/{session}/objects/{ordinal}
   uint64_t ordinal = 0;  // 1, 2, ... in the order the session's objects were made
   std::string kind;     // "streamlines", "stream_surface", ...
   std::string dataset;  // what it was computed from

@@ -76,10 +76,10 @@ TEST_F(IntegralE2eTest, BadStreamlineArgumentsNameTheField) {
   EXPECT_EQ(CliErrorField({"stream-surface", "builtin/saddle", "--seed-line", "0,0,0:1,0,0",
                            "--length", "-2", "--out", Path("x.vtp")}),
             "arc_length");
-  EXPECT_EQ(CliErrorField({"stream-surface", "builtin/saddle", "--seed-line", "0,0,0:1,0,0",
-                           "--length", "2", "--front", "time", "--direction", "both", "--out",
-                           Path("x.vtp")}),
-            "params.direction");
+  EXPECT_EQ(
+      CliErrorField({"stream-surface", "builtin/saddle", "--seed-line", "0,0,0:1,0,0", "--length",
+                     "2", "--front", "time", "--direction", "both", "--out", Path("x.vtp")}),
+      "params.direction");
   r = Cli({"streamlines", "builtin/saddle", "--seeds", Path("one.csv"), "--attribute", "bogus",
            "--out", Path("x.vtp")});
   EXPECT_NE(r.exit_code, 0);

@@ -298,7 +298,8 @@ TEST_F(OperationsE2eTest, LiveRecomputationWaitsForTheSessionsEarlierCall) {
   longer.mutable_params()->set_max_steps(990);
   auto long_job = std::async(std::launch::async, [&] { return a.ComputeStreamlines(longer).status(); });
   ASSERT_TRUE(WaitFor("strand-a", [](const v1::OperationProgress& p) {
-    return !p.done() && p.stage() != v1::OPERATION_STAGE_QUEUED && p.fraction() > 0;  // running: holds the session's strand
+    return !p.done() && p.stage() != v1::OPERATION_STAGE_QUEUED &&
+           p.fraction() > 0;  // running: holds the session's strand
   }));
   v1::InteractRequest request;
   request.set_request_id(7);

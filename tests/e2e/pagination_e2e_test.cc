@@ -10,9 +10,8 @@
 
 #include <filesystem>
 #include <fstream>
-#include <set>
-
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "client/cpp/clearflow_client.h"
 #include "common/status/field_violation.h"
@@ -25,7 +24,8 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 constexpr int kFiles = 10'000;
-constexpr int kBuiltins = 6;  // builtin/abc, double_gyre, tornado, burgers, saddle, converging_diverging
+constexpr int kBuiltins =
+    6;  // builtin/abc, double_gyre, tornado, burgers, saddle, converging_diverging
 
 // The first field violation's path ("" when there is none).
 std::string ViolatedField(const absl::Status& status) {
@@ -97,7 +97,8 @@ TEST_F(PaginationE2eTest, TenThousandFilesListInPagesWithoutRepeatsOrGaps) {
   auto all = client_->ListAllDatasets();
   ASSERT_TRUE(all.ok()) << all.status();
   ASSERT_EQ(all->datasets_size(), int(names.size()));
-  for (int i = 0; i < all->datasets_size(); ++i) ASSERT_EQ(all->datasets(i).name(), names[size_t(i)]);
+  for (int i = 0; i < all->datasets_size(); ++i)
+    ASSERT_EQ(all->datasets(i).name(), names[size_t(i)]);
   EXPECT_EQ(all->datasets(kBuiltins).format(), v1::DATASET_FORMAT_VTK_LEGACY);
   EXPECT_EQ(all->datasets(0).format(), v1::DATASET_FORMAT_BUILTIN);
 }
@@ -127,19 +128,25 @@ TEST_F(PaginationE2eTest, BadPageSizesAndTokensNameTheField) {
       << "the message names the limit";
   auto session = client_->CreateSession(0);
   ASSERT_TRUE(session.ok()) << session.status();
-  for (const std::string& token : {std::string("not a token!"), std::string("Zm9v"),
-                                  std::string("ZGF0YXNldHMKYnVpbHRpbi9ub25l")}) {  // datasets\nbuiltin/none
+  for (const std::string& token :
+       {std::string("not a token!"), std::string("Zm9v"),
+        std::string("ZGF0YXNldHMKYnVpbHRpbi9ub25l")}) {  // datasets\nbuiltin/none
     auto page = client_->ListDatasets(10, token);
     EXPECT_EQ(ViolatedField(page.status()), "page_token") << token << ": " << page.status();
     auto objects = client_->ListObjects(session->name(), 10, token);
     EXPECT_EQ(ViolatedField(objects.status()), "page_token") << token << ": " << objects.status();
   }
+  // A dataset name that escapes the data root names the request's field.
+  EXPECT_EQ(ViolatedField(client_->GetDataset("../outside.vtk").status()), "name");
+  v1::ExportFieldRequest export_request;
+  export_request.set_dataset("/etc/passwd.vtk");
+  EXPECT_EQ(ViolatedField(client_->ExportField(export_request).status()), "dataset");
   // A datasets token is not an objects token.
   auto datasets = client_->ListDatasets(2);
   ASSERT_TRUE(datasets.ok());
-  EXPECT_EQ(ViolatedField(client_->ListObjects(session->name(), 2, datasets->next_page_token())
-                              .status()),
-            "page_token");
+  EXPECT_EQ(
+      ViolatedField(client_->ListObjects(session->name(), 2, datasets->next_page_token()).status()),
+      "page_token");
 }
 
 TEST_F(PaginationE2eTest, ObjectsPageInTheOrderTheyWereMadeAndTokensStayInTheirSession) {
@@ -199,8 +206,7 @@ TEST_F(PaginationE2eTest, CliFollowsThePagesOrShowsOne) {
   ASSERT_EQ(page.at("datasets").size(), 7u);
   const std::string token = page.at("next_page_token");
   ASSERT_FALSE(token.empty());
-  const CommandResult next =
-      Cli({"--json", "datasets", "--page-size", "7", "--page-token", token});
+  const CommandResult next = Cli({"--json", "datasets", "--page-size", "7", "--page-token", token});
   ASSERT_EQ(next.exit_code, 0) << next.err;
   EXPECT_EQ(json::parse(next.out).at("datasets")[0].at("name"), list[7].at("name"));
 

@@ -4,9 +4,8 @@
 
 #include <filesystem>
 #include <fstream>
-#include <thread>
-
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "client/cpp/clearflow_client.h"
 #include "common/status/field_violation.h"
@@ -147,12 +146,12 @@ TEST_F(SessionE2eTest, BadRenderRequestsNameTheField) {
                          Path("big.png")});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("8192"), std::string::npos) << r.err;
-  EXPECT_EQ(CliErrorField({"render", "--session", s, "--item", lines, "--width", "100000",
-                           "--out", Path("big.png")}),
+  EXPECT_EQ(CliErrorField({"render", "--session", s, "--item", lines, "--width", "100000", "--out",
+                           Path("big.png")}),
             "width");
-  EXPECT_EQ(CliErrorField({"render", "--session", s, "--item", lines + ":nope", "--out",
-                           Path("x.png")}),
-            "items[0].color_by");
+  EXPECT_EQ(
+      CliErrorField({"render", "--session", s, "--item", lines + ":nope", "--out", Path("x.png")}),
+      "items[0].color_by");
   EXPECT_EQ(CliErrorField({"render", "--session", s, "--item", lines, "--item",
                            lines + ":speed:Blues:1.5", "--out", Path("x.png")}),
             "items[1].opacity");

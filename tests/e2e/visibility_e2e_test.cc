@@ -6,18 +6,17 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <numbers>
 
-#include <nlohmann/json.hpp>
-
 #include "client/cpp/clearflow_client.h"
-#include "common/status/field_violation.h"
 #include "common/io/vtp_writer.h"
+#include "common/status/field_violation.h"
 #include "common/visibility/ray_scene.h"
 #include "server/render/image.h"
 #include "tests/e2e/cli_suite.h"
-#include "tests/unit/visibility/test_meshes.h"
 #include "tests/renderer_requirement.h"
+#include "tests/unit/visibility/test_meshes.h"
 
 namespace clearflow::testing {
 namespace {

@@ -2,8 +2,8 @@
 // coordinates, explicit times, the ends of a start/end/count list, a seeding line's end
 // points), zero fields take the documented defaults, and every bad value is refused with
 // INVALID_ARGUMENT carrying a field violation at the field's path (what clients point at; the
-// message says the same in English, and some checks below read it for the limit). (Not here: the kMaxSeeds
-// limit; 10 million seed messages would take a gigabyte.)
+// message says the same in English, and some checks below read it for the limit). (Not here: the
+// kMaxSeeds limit; 10 million seed messages would take a gigabyte.)
 #include "server/service/proto_convert.h"
 
 #include <gtest/gtest.h>
@@ -137,8 +137,7 @@ TEST(ProtoConvertTest, BadIntegrationParamsNameTheField) {
       {[](v1::IntegrationParams& p) { p.set_rel_tolerance(-1); }, "params.rel_tolerance"},
       {[](v1::IntegrationParams& p) { p.set_min_step_size(-1); }, "params.min_step_size"},
       {[](v1::IntegrationParams& p) { p.set_max_step_size(kNaN); }, "params.max_step_size"},
-      {[](v1::IntegrationParams& p) { p.set_integrator(v1::Integrator(99)); },
-       "params.integrator"},
+      {[](v1::IntegrationParams& p) { p.set_integrator(v1::Integrator(99)); }, "params.integrator"},
       {[](v1::IntegrationParams& p) { p.set_step_unit(v1::StepUnit(7)); }, "params.step_unit"},
       {[](v1::IntegrationParams& p) { p.set_direction(v1::Direction(-2)); }, "params.direction"},
   };
@@ -270,8 +269,7 @@ TEST(ProtoConvertTest, BadTimeListsNameTheFieldPath) {
     ExpectError(TimesFromProto(backwards, "output_times", range).status(),
                 absl::StatusCode::kInvalidArgument,
                 {"output_times.end must be > output_times.start"});
-    ExpectViolation(TimesFromProto(backwards, "output_times", range).status(),
-                    "output_times.end");
+    ExpectViolation(TimesFromProto(backwards, "output_times", range).status(), "output_times.end");
   }
   {
     v1::TimeList late_start;
@@ -370,10 +368,9 @@ TEST(ProtoConvertTest, BadFrontParamsNameTheField) {
   }
   ExpectError(FrontParams(params, ArcLength(-1), line->curve).status(),
               absl::StatusCode::kInvalidArgument, {"arc_length (how far the front advances)"});
-  ExpectViolation(FrontParams(params, FrontExtentOf(v1::ComputeStreamSurfaceRequest()),
-                              line->curve)
-                      .status(),
-                  "arc_length");  // neither member of the oneof set
+  ExpectViolation(
+      FrontParams(params, FrontExtentOf(v1::ComputeStreamSurfaceRequest()), line->curve).status(),
+      "arc_length");  // neither member of the oneof set
   // 2e6 / 0.05 fronts: above the limit.
   ExpectViolation(FrontParams(params, ArcLength(2e6), line->curve).status(), "arc_length");
   params.set_direction(v1::DIRECTION_BOTH);

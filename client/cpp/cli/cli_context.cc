@@ -1,14 +1,14 @@
 #include "client/cpp/cli/cli_context.h"
 
-#include "client/cpp/cli/api_names.h"
-#include "common/status/field_violation.h"
-
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iostream>
 #include <mutex>
+
+#include "client/cpp/cli/api_names.h"
+#include "common/status/field_violation.h"
 
 namespace clearflow::cli {
 
@@ -52,8 +52,8 @@ void PrintProgress(const v1::OperationProgress& p, bool json) {
   static std::string last;
   std::lock_guard<std::mutex> lock(mutex);
   const int percent = int(std::floor(p.fraction() * 100));
-  std::string key = p.request_id() + '|' + OperationStageName(p.stage()) + '|' + std::to_string(percent) +
-                    (p.done() ? "|done" : "");
+  std::string key = p.request_id() + '|' + OperationStageName(p.stage()) + '|' +
+                    std::to_string(percent) + (p.done() ? "|done" : "");
   if (key == last) return;
   last = std::move(key);
   if (json) {
@@ -69,8 +69,9 @@ void PrintProgress(const v1::OperationProgress& p, bool json) {
     std::cerr << line.dump() << std::endl;
     return;
   }
-  std::cerr << p.method() << ": " << (p.stage() == v1::OPERATION_STAGE_UNSPECIFIED ? "-" : OperationStageName(p.stage())) << "  " << percent
-            << "%";
+  std::cerr << p.method() << ": "
+            << (p.stage() == v1::OPERATION_STAGE_UNSPECIFIED ? "-" : OperationStageName(p.stage()))
+            << "  " << percent << "%";
   if (p.done())
     std::cerr << "  done"
               << (p.code() == 0 ? ""

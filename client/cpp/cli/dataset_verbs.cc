@@ -28,9 +28,9 @@ int RunDatasets(CliContext& c, const PageOptions& page) {
                       {"format", DatasetFormatName(d.format())},
                       {"description", d.description()},
                       {"file_bytes", d.file_bytes()}});
-    const json out = page.one_page()
-                         ? json{{"datasets", list}, {"next_page_token", response->next_page_token()}}
-                         : list;
+    const json out =
+        page.one_page() ? json{{"datasets", list}, {"next_page_token", response->next_page_token()}}
+                        : list;
     std::cout << out.dump(2) << std::endl;
     return 0;
   }
@@ -97,17 +97,18 @@ int RunStats(CliContext& c, const std::string& dataset, const std::string& attri
   if (!s.ok()) return Fail(s.status());
   if (c.json_output) {
     const json out = {{"dataset", s->dataset()}, {"attribute", s->attribute()},
-                      {"step", s->time_step()},       {"time", s->time()},
+                      {"step", s->time_step()},  {"time", s->time()},
                       {"count", s->count()},     {"min", s->min()},
                       {"max", s->max()},         {"mean", s->mean()},
                       {"stddev", s->stddev()},   {"compute_seconds", s->compute_seconds()}};
     std::cout << out.dump(2) << std::endl;
     return 0;
   }
-  std::printf("%s of %s, step %u (t = %g), %lld valid points\n  min %g  max %g  mean %g  "
-              "stddev %g\n",
-              s->attribute().c_str(), s->dataset().c_str(), s->time_step(), s->time(),
-              (long long)s->count(), s->min(), s->max(), s->mean(), s->stddev());
+  std::printf(
+      "%s of %s, step %u (t = %g), %lld valid points\n  min %g  max %g  mean %g  "
+      "stddev %g\n",
+      s->attribute().c_str(), s->dataset().c_str(), s->time_step(), s->time(),
+      (long long)s->count(), s->min(), s->max(), s->mean(), s->stddev());
   return 0;
 }
 
@@ -118,8 +119,11 @@ int RunExportField(CliContext& c, const v1::ExportFieldRequest& request, const s
   if (c.json_output) {
     json attributes = json::array();
     for (const std::string& a : request.attributes()) attributes.push_back(a);
-    std::cout << json{{"dataset", request.dataset()}, {"step", request.time_step()},
-                      {"attributes", attributes}, {"out", out}, {"bytes", bytes->size()}}
+    std::cout << json{{"dataset", request.dataset()},
+                      {"step", request.time_step()},
+                      {"attributes", attributes},
+                      {"out", out},
+                      {"bytes", bytes->size()}}
                      .dump(2)
               << std::endl;
   } else {

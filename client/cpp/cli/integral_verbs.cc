@@ -151,7 +151,8 @@ int PrintCurves(CliContext& c, const std::string& dataset, const char* what,
               (unsigned long long)r.num_points(), r.compute_seconds(),
               o.out.empty() ? r.object().c_str() : o.out.c_str());
   for (const auto& t : r.terminations())
-    std::printf("  %-16s %llu\n", TerminationName(t.reason()).c_str(), (unsigned long long)t.count());
+    std::printf("  %-16s %llu\n", TerminationName(t.reason()).c_str(),
+                (unsigned long long)t.count());
   return 0;
 }
 

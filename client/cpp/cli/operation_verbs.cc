@@ -11,8 +11,11 @@ namespace clearflow::cli {
 namespace {
 
 json ProgressJson(const v1::OperationProgress& p) {
-  json out = {{"request_id", p.request_id()}, {"method", p.method()}, {"stage", OperationStageName(p.stage())},
-              {"fraction", p.fraction()},     {"done", p.done()}};
+  json out = {{"request_id", p.request_id()},
+              {"method", p.method()},
+              {"stage", OperationStageName(p.stage())},
+              {"fraction", p.fraction()},
+              {"done", p.done()}};
   if (p.done()) {
     out["code"] = absl::StatusCodeToString(static_cast<absl::StatusCode>(p.code()));
     out["message"] = p.message();
@@ -38,7 +41,8 @@ void AddOperationVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs) {
                              if (c.json_output)
                                std::cout << ProgressJson(p).dump() << std::endl;
                              else
-                               std::cout << OperationStageName(p.stage()) << "  " << int(p.fraction() * 100) << "%"
+                               std::cout << OperationStageName(p.stage()) << "  "
+                                         << int(p.fraction() * 100) << "%"
                                          << (p.done() ? "  done" : "") << std::endl;
                            });
                        if (!s.ok()) return Fail(s);
@@ -60,8 +64,10 @@ void AddOperationVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs) {
                          std::cout << ProgressJson(*p).dump(2) << std::endl;
                        else
                          std::cout << "cancel requested: " << p->method() << " at "
-                                   << (p->stage() == v1::OPERATION_STAGE_UNSPECIFIED ? "-" : OperationStageName(p->stage())) << " "
-                                   << int(p->fraction() * 100) << "%"
+                                   << (p->stage() == v1::OPERATION_STAGE_UNSPECIFIED
+                                           ? "-"
+                                           : OperationStageName(p->stage()))
+                                   << " " << int(p->fraction() * 100) << "%"
                                    << (p->done() ? " (already done)" : "") << std::endl;
                        return 0;
                      }});

@@ -156,37 +156,39 @@ void AddSessionVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs) {
     AddJsonFlag(command, c);
     auto page = std::make_shared<PageOptions>();
     AddPageOptions(command, *page);
-    verbs.push_back({command, [&c, name, page] {
-                       auto r = page->one_page()
-                                    ? c.Client().ListObjects(*name, page->size, page->token)
-                                    : c.Client().ListAllObjects(*name);
-                       if (!r.ok()) return Fail(r.status());
-                       json out = json::array();
-                       for (const auto& o : r->objects()) {
-                         json arrays = json::array();
-                         for (const auto& a : o.point_arrays()) arrays.push_back(a);
-                         out.push_back({{"name", o.name()}, {"kind", ObjectKindName(o.kind())},
-                                        {"dataset", o.dataset()}, {"points", o.points()},
-                                        {"lines", o.lines()}, {"triangles", o.triangles()},
-                                        {"point_arrays", arrays}, {"bytes", o.bytes()}});
-                       }
-                       if (c.json_output && page->one_page()) {
-                         std::cout << json{{"objects", out},
-                                           {"next_page_token", r->next_page_token()}}
-                                          .dump(2)
-                                   << std::endl;
-                       } else if (c.json_output) {
-                         std::cout << out.dump(2) << std::endl;
-                       } else {
-                         for (const auto& o : r->objects())
-                           std::printf("%-44s %-15s %s, %llu points\n", o.name().c_str(),
-                                       ObjectKindName(o.kind()).c_str(), o.dataset().c_str(),
-                                       (unsigned long long)o.points());
-                         if (!r->next_page_token().empty())
-                           std::printf("next_page_token: %s\n", r->next_page_token().c_str());
-                       }
-                       return 0;
-                     }});
+    verbs.push_back(
+        {command, [&c, name, page] {
+           auto r = page->one_page() ? c.Client().ListObjects(*name, page->size, page->token)
+                                     : c.Client().ListAllObjects(*name);
+           if (!r.ok()) return Fail(r.status());
+           json out = json::array();
+           for (const auto& o : r->objects()) {
+             json arrays = json::array();
+             for (const auto& a : o.point_arrays()) arrays.push_back(a);
+             out.push_back({{"name", o.name()},
+                            {"kind", ObjectKindName(o.kind())},
+                            {"dataset", o.dataset()},
+                            {"points", o.points()},
+                            {"lines", o.lines()},
+                            {"triangles", o.triangles()},
+                            {"point_arrays", arrays},
+                            {"bytes", o.bytes()}});
+           }
+           if (c.json_output && page->one_page()) {
+             std::cout << json{{"objects", out}, {"next_page_token", r->next_page_token()}}.dump(2)
+                       << std::endl;
+           } else if (c.json_output) {
+             std::cout << out.dump(2) << std::endl;
+           } else {
+             for (const auto& o : r->objects())
+               std::printf("%-44s %-15s %s, %llu points\n", o.name().c_str(),
+                           ObjectKindName(o.kind()).c_str(), o.dataset().c_str(),
+                           (unsigned long long)o.points());
+             if (!r->next_page_token().empty())
+               std::printf("next_page_token: %s\n", r->next_page_token().c_str());
+           }
+           return 0;
+         }});
   }
   {
     auto out = std::make_shared<std::string>();

@@ -66,6 +66,17 @@ TEST(FieldViolationTest, WithFieldPrefixReachesTheMessageAndEveryPath) {
   EXPECT_TRUE(FieldViolationsOf(quota).empty());
 }
 
+TEST(FieldViolationTest, NameFieldNamesOnlyAnInvalidArgumentWithoutAField) {
+  const absl::Status named = NameField(absl::InvalidArgumentError("escapes the root"), "dataset");
+  EXPECT_EQ(FieldViolationsOf(named),
+            (std::vector<FieldViolation>{{"dataset", "escapes the root"}}));
+  EXPECT_EQ(FieldViolationsOf(NameField(Inner(), "dataset"))[0].field, "step_size")
+      << "a field named already stays";
+  EXPECT_TRUE(FieldViolationsOf(NameField(absl::NotFoundError("x"), "dataset")).empty());
+  const absl::StatusOr<int> value = NameField(absl::StatusOr<int>(7), "dataset");
+  EXPECT_EQ(*value, 7);
+}
+
 TEST(FieldViolationTest, PrefixFieldPathsLeavesTheMessage) {
   const absl::Status s = PrefixFieldPaths(Inner(), "live[0].streamlines.params.");
   EXPECT_EQ(s.message(), "step_size must be > 0, got -1");
