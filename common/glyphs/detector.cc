@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "common/status/field_violation.h"
 #include "absl/strings/str_join.h"
 
 namespace clearflow::glyphs {
@@ -34,8 +35,8 @@ absl::StatusOr<DetectorField> DetectorField::Bind(const Detector& detector,
   if (detector.name == kVelocityAlong) {
     const double length = detector.direction.norm();
     if (!std::isfinite(length) || length == 0) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          field, ".direction: velocity_along needs a finite, non-zero direction (the main flow)"));
+      return status::InvalidField(absl::StrCat(field, ".direction"),
+                                  "velocity_along needs a finite, non-zero direction (the main flow)");
     }
     auto velocity = snapshot.Velocity();
     if (!velocity.ok()) return velocity.status();
@@ -47,8 +48,7 @@ absl::StatusOr<DetectorField> DetectorField::Bind(const Detector& detector,
   }
   if (auto attribute = derived::AttributeFromName(detector.name); attribute.ok()) {
     if (derived::AttributeKind(*attribute) != field::ArrayKind::kScalar) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(field, ": '", detector.name, "' is not a scalar; detectors are one of ",
+      return status::InvalidField(std::string(field), absl::StrCat("'", detector.name, "' is not a scalar; detectors are one of ",
                        ValidNames(snapshot)));
     }
     auto values = fields.Get(*attribute);
@@ -61,7 +61,7 @@ absl::StatusOr<DetectorField> DetectorField::Bind(const Detector& detector,
     bound.values_ = std::shared_ptr<const field::PointArray>(fields.snapshot(), array);
     return bound;
   }
-  return absl::InvalidArgumentError(absl::StrCat(field, ": unknown detector '", detector.name,
+  return status::InvalidField(std::string(field), absl::StrCat("unknown detector '", detector.name,
                                                  "'; one of ", ValidNames(snapshot)));
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "common/status/field_violation.h"
 
 namespace clearflow::glyphs {
 namespace {
@@ -39,8 +40,7 @@ absl::StatusOr<GlyphAttribute> GlyphAttributeFromName(absl::string_view name,
   for (int a = 0; a < kNumGlyphAttributes; ++a) {
     if (kNames[a] == name) return static_cast<GlyphAttribute>(a);
   }
-  return absl::InvalidArgumentError(absl::StrCat(
-      field, ": unknown glyph attribute '", name, "'; one of velocity, vorticity, strain"));
+  return status::InvalidField(std::string(field), absl::StrCat("unknown glyph attribute '", name, "'; one of velocity, vorticity, strain"));
 }
 
 int DefaultStride(const math::Index3& dims) {
@@ -50,24 +50,22 @@ int DefaultStride(const math::Index3& dims) {
 
 absl::Status ValidateGlyphLayoutParams(const GlyphLayoutParams& params) {
   if (!(params.threshold >= 0 && params.threshold <= 1)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("threshold: the coherency threshold must lie in [0, 1], got ", params.threshold));
+    return status::InvalidField("threshold", absl::StrCat("the coherency threshold must lie in [0, 1], got ", params.threshold));
   }
   if (params.stride < 1) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("stride: must be >= 1 (every stride-th grid point), got ", params.stride));
+    return status::InvalidField("stride", absl::StrCat("must be >= 1 (every stride-th grid point), got ", params.stride));
   }
   constexpr int kMaxRadius = 64;
   if (params.max_radius < 1 || params.max_radius > kMaxRadius) {
-    return absl::InvalidArgumentError(absl::StrCat("max_radius: must lie in [1, ", kMaxRadius,
+    return status::InvalidField("max_radius", absl::StrCat("must lie in [1, ", kMaxRadius,
                                                    "] sample steps, got ", params.max_radius));
   }
   std::array<bool, kNumGlyphAttributes> seen{};
   for (size_t i = 0; i < params.attributes.size(); ++i) {
     const int a = static_cast<int>(params.attributes[i].attribute);
     if (seen[a]) {
-      return absl::InvalidArgumentError(absl::StrCat("attributes[", i, "].attribute: '", kNames[a],
-                                                     "' is given twice"));
+      return status::InvalidField(absl::StrCat("attributes[", i, "].attribute"),
+                                  absl::StrCat("'", kNames[a], "' is given twice"));
     }
     seen[a] = true;
   }

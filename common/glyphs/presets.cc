@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "common/status/field_violation.h"
 
 namespace clearflow::glyphs {
 namespace {
@@ -70,8 +71,7 @@ absl::StatusOr<std::vector<AttributeLayout>> PresetLayout(absl::string_view pres
     made.push_back(Make(GlyphAttribute::kStrain, q, {{-r_q->b, 1}, {-r_q->a, 0}}));
   } else if (preset == "manifold") {
     if (!main_flow.allFinite() || main_flow.norm() == 0) {
-      return absl::InvalidArgumentError(
-          "main_flow: the manifold preset needs a finite, non-zero main-flow direction");
+      return status::InvalidField("main_flow", "the manifold preset needs a finite, non-zero main-flow direction");
     }
     const Detector against{std::string(kVelocityAlong), main_flow};
     auto r_u = ramp_of(against);
@@ -82,8 +82,7 @@ absl::StatusOr<std::vector<AttributeLayout>> PresetLayout(absl::string_view pres
     made.push_back(Make(GlyphAttribute::kVorticity, lambda2, {{-r_l2->b, 1}, {-r_l2->a, 0}}));
     made.push_back(Make(GlyphAttribute::kStrain, q, {{-r_q->b, 1}, {-r_q->a, 0}}));
   } else {
-    return absl::InvalidArgumentError(
-        absl::StrCat("preset: unknown preset '", preset, "'; one of box, manifold"));
+    return status::InvalidField("preset", absl::StrCat("unknown preset '", preset, "'; one of box, manifold"));
   }
   std::vector<AttributeLayout> layouts;
   for (auto& m : made) {

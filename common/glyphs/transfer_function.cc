@@ -4,29 +4,26 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "common/status/field_violation.h"
 
 namespace clearflow::glyphs {
 
 absl::StatusOr<TransferFunction> TransferFunction::Make(std::vector<ControlPoint> points,
                                                         absl::string_view field) {
   if (points.empty()) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(field, ": a transfer function needs at least one control point"));
+    return status::InvalidField(std::string(field), absl::StrCat("a transfer function needs at least one control point"));
   }
   for (size_t i = 0; i < points.size(); ++i) {
     const ControlPoint& p = points[i];
     if (!std::isfinite(p.value)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(field, ".points[", i, "].value: must be finite, got ", p.value));
+      return status::InvalidField(absl::StrCat(field, ".points[", i, "].value"), absl::StrCat("must be finite, got ", p.value));
     }
     if (!(p.opacity >= 0 && p.opacity <= 1)) {
-      return absl::InvalidArgumentError(absl::StrCat(field, ".points[", i,
-                                                     "].opacity: must lie in [0, 1], got ",
-                                                     p.opacity));
+      return status::InvalidField(absl::StrCat(field, ".points[", i, "].opacity"),
+                                  absl::StrCat("must lie in [0, 1], got ", p.opacity));
     }
     if (i > 0 && !(p.value > points[i - 1].value)) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          field, ".points[", i, "].value: control points must be strictly increasing (", p.value,
+      return status::InvalidField(absl::StrCat(field, ".points[", i, "].value"), absl::StrCat("control points must be strictly increasing (", p.value,
           " after ", points[i - 1].value, ")"));
     }
   }

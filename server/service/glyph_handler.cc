@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "common/status/field_violation.h"
 #include "common/glyphs/glyph_poly_data.h"
 #include "common/glyphs/presets.h"
 #include "common/io/vtp_writer.h"
@@ -41,8 +42,7 @@ absl::StatusOr<glyphs::GlyphAttribute> FromProto(v1::GlyphAttribute a, const std
     case v1::GLYPH_ATTRIBUTE_STRAIN: return glyphs::GlyphAttribute::kStrain;
     default: break;
   }
-  return absl::InvalidArgumentError(absl::StrCat(
-      field, ": ", int(a), " is not one of VELOCITY (1), VORTICITY (2), STRAIN (3)"));
+  return status::InvalidField(field, absl::StrCat(int(a), " is not one of VELOCITY (1), VORTICITY (2), STRAIN (3)"));
 }
 
 v1::GlyphAttribute ToProto(glyphs::GlyphAttribute a) {
@@ -62,8 +62,7 @@ absl::StatusOr<glyphs::CoherencyMeasure> FromProto(v1::CoherencyMeasure m, const
     case v1::COHERENCY_MEASURE_ORIENTATION: return glyphs::CoherencyMeasure::kOrientation;
     default: break;
   }
-  return absl::InvalidArgumentError(absl::StrCat(
-      field, ": ", int(m), " is not one of MAGNITUDE (1), ORIENTATION (2), BOTH (3)"));
+  return status::InvalidField(field, absl::StrCat(int(m), " is not one of MAGNITUDE (1), ORIENTATION (2), BOTH (3)"));
 }
 
 v1::CoherencyMeasure ToProto(glyphs::CoherencyMeasure m) {
@@ -79,12 +78,11 @@ absl::StatusOr<math::Vec3> Direction(const google::protobuf::RepeatedField<doubl
                                      const std::string& field, const math::Vec3& fallback) {
   if (d.empty()) return fallback;
   if (d.size() != 3) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(field, " must have 3 entries (x, y, z) or none, got ", d.size()));
+    return status::InvalidField(field, absl::StrCat("must have 3 entries (x, y, z) or none, got ", d.size()));
   }
   const math::Vec3 v(d[0], d[1], d[2]);
   if (!v.allFinite() || v.norm() == 0) {
-    return absl::InvalidArgumentError(absl::StrCat(field, " must be finite and non-zero"));
+    return status::InvalidField(field, "must be finite and non-zero");
   }
   return v;
 }
@@ -99,8 +97,7 @@ absl::StatusOr<std::vector<glyphs::AttributeLayout>> Layouts(
                        : request.preset() == v1::GLYPH_PRESET_MANIFOLD ? "manifold"
                                                                          : nullptr;
     if (name == nullptr) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "preset: ", int(request.preset()), " is not one of BOX (1), MANIFOLD (2)"));
+      return status::InvalidField("preset", absl::StrCat(int(request.preset()), " is not one of BOX (1), MANIFOLD (2)"));
     }
     ASSIGN_OR_RETURN(preset, glyphs::PresetLayout(name, main_flow, fields, stride));
   }
@@ -108,8 +105,7 @@ absl::StatusOr<std::vector<glyphs::AttributeLayout>> Layouts(
   for (glyphs::AttributeLayout& l : preset) l.measure = measure;
   if (request.attributes().empty()) {
     if (preset.empty()) {
-      return absl::InvalidArgumentError(
-          "attributes: name at least one attribute (with detector and relevance) or a preset");
+      return status::InvalidField("attributes", "name at least one attribute (with detector and relevance) or a preset");
     }
     return preset;
   }
@@ -123,8 +119,7 @@ absl::StatusOr<std::vector<glyphs::AttributeLayout>> Layouts(
     for (const glyphs::AttributeLayout& l : preset)
       if (l.attribute == attribute) base = &l;
     if (base == nullptr && (entry.detector().empty() || entry.relevance().points().empty())) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          field, ": without a preset an attribute needs a detector and a relevance transfer function"));
+      return status::InvalidField(field, absl::StrCat("without a preset an attribute needs a detector and a relevance transfer function"));
     }
     glyphs::Detector detector = base ? base->detector : glyphs::Detector{};
     if (!entry.detector().empty()) detector = {entry.detector(), main_flow};
@@ -136,8 +131,8 @@ absl::StatusOr<std::vector<glyphs::AttributeLayout>> Layouts(
       for (const auto& p : entry.relevance().points()) points.push_back({p.value(), p.opacity()});
       ASSIGN_OR_RETURN(relevance, glyphs::TransferFunction::Make(points, field + ".relevance"));
     } else if (base && !entry.detector().empty() && entry.detector() != base->detector.name) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          field, ".relevance: a detector other than the preset's needs its own transfer function"));
+      return status::InvalidField(field + ".relevance",
+                                  "a detector other than the preset's needs its own transfer function");
     }
     glyphs::CoherencyMeasure entry_measure = measure;
     if (entry.coherency() != v1::COHERENCY_MEASURE_UNSPECIFIED) {
@@ -191,12 +186,10 @@ absl::Status ClearFlowServiceImpl::HandleGlyphs(const v1::ComputeGlyphsRequest& 
   const auto start = Clock::now();
   const double threshold = request.has_threshold() ? request.threshold() : kDefaultThreshold;
   if (!(threshold >= 0 && threshold <= 1)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("threshold: the coherency threshold must lie in [0, 1], got ", request.threshold()));
+    return status::InvalidField("threshold", absl::StrCat("the coherency threshold must lie in [0, 1], got ", request.threshold()));
   }
   if (request.stride() > kMaxStride) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("stride: must be in [1, ", kMaxStride, "] (0 = automatic), got ", request.stride()));
+    return status::InvalidField("stride", absl::StrCat("must be in [1, ", kMaxStride, "] (0 = automatic), got ", request.stride()));
   }
   const int max_radius = request.max_radius() == 0 ? kDefaultMaxRadius : int(std::min<uint32_t>(request.max_radius(), uint32_t{1} << 30));
   ASSIGN_OR_RETURN(const math::Vec3 main_flow, Direction(request.main_flow(), "main_flow", math::Vec3::UnitX()));
