@@ -16,6 +16,10 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(CLEARFLOW_WERROR "Treat warnings as errors (on in CI)" OFF)
 option(CLEARFLOW_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 option(CLEARFLOW_BUILD_BENCH "Build the benchmarks in bench/" ${PROJECT_IS_TOP_LEVEL})
+# CLEARFLOW_FUZZ=ON: a build of the libFuzzer targets in tests/fuzz only (README "Fuzzing"):
+# clang, every target instrumented for libFuzzer with ASan and UBSan; the rest of the project
+# is built only as far as the fuzz targets need it.
+option(CLEARFLOW_FUZZ "Build only the libFuzzer targets of tests/fuzz (needs clang)" OFF)
 
 find_package(Threads REQUIRED)
 find_package(absl CONFIG REQUIRED)
@@ -32,8 +36,8 @@ find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 
 # Warnings come from one INTERFACE target so every ClearFlow target gets the same set.
 add_library(clearflow_warnings INTERFACE)
-target_compile_options(clearflow_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local
-                       -Wno-missing-field-initializers)
+target_compile_options(clearflow_warnings INTERFACE -Wall -Wextra -Wpedantic
+                       $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local> -Wno-missing-field-initializers)
 if(CLEARFLOW_WERROR)
   target_compile_options(clearflow_warnings INTERFACE -Werror)
 endif()
@@ -50,6 +54,29 @@ if(CLEARFLOW_SANITIZE)
 endif()
 
 include(cmake/ClearFlowTest.cmake)
+
+if(CLEARFLOW_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CLEARFLOW_FUZZ=ON needs clang for libFuzzer, got ${CMAKE_CXX_COMPILER_ID} "
+            "${CMAKE_CXX_COMPILER}: configure with -DCMAKE_CXX_COMPILER=clang++-14 (Debian "
+            "packages clang-14 libclang-rt-14-dev llvm-14: deploy/setup.sh --fuzz-packages)")
+  endif()
+  if(CLEARFLOW_SANITIZE)
+    message(FATAL_ERROR "CLEARFLOW_FUZZ=ON brings its own sanitizers; leave CLEARFLOW_SANITIZE empty")
+  endif()
+  # Coverage for libFuzzer in every ClearFlow object; the fuzz binaries add -fsanitize=fuzzer
+  # (libFuzzer's main) at link time.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+  add_subdirectory(common EXCLUDE_FROM_ALL)
+  add_subdirectory(proto EXCLUDE_FROM_ALL)
+  add_subdirectory(server EXCLUDE_FROM_ALL)
+  add_subdirectory(client EXCLUDE_FROM_ALL)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 add_subdirectory(common)
 add_subdirectory(proto)

@@ -15,11 +15,19 @@ target_include_directories(clearflow_live_view PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(clearflow_live_view PUBLIC absl::status absl::statusor
                       PRIVATE Boost::headers absl::strings Threads::Threads clearflow::warnings)
 
+# The CLI's file parsers (seeds CSV, interactive steps file), a library so that tests/fuzz
+# fuzzes the code the CLI runs.
+add_library(clearflow_cli_parsers STATIC cpp/cli/seeds_csv.cc cpp/cli/steps_file.cc)
+add_library(clearflow::cli_parsers ALIAS clearflow_cli_parsers)
+target_include_directories(clearflow_cli_parsers PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(clearflow_cli_parsers PUBLIC clearflow::proto absl::status absl::statusor
+                      absl::strings PRIVATE clearflow::warnings)
+
 add_executable(clearflow cpp/main.cc cpp/cli/cli_context.cc cpp/cli/dataset_verbs.cc
                cpp/cli/integral_verbs.cc cpp/cli/session_verbs.cc
                cpp/cli/interactive_verbs.cc cpp/cli/family_verbs.cc
                cpp/cli/operation_verbs.cc cpp/cli/visibility_verbs.cc)
-target_link_libraries(clearflow PRIVATE clearflow::client clearflow::live_view CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(clearflow PRIVATE clearflow::client clearflow::cli_parsers clearflow::live_view CLI11::CLI11 nlohmann_json::nlohmann_json
                       absl::strings
                       clearflow::warnings)
 

@@ -7,6 +7,16 @@ find_package(nlohmann_json CONFIG REQUIRED)
 find_package(Boost 1.74 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 
+# The checks a request message gets before any dataset, session or GPU is touched (the request
+# conversions of proto_convert and request_checks): pure functions, linked by the handlers and
+# the fuzz targets in tests/fuzz.
+add_library(clearflow_request_checks STATIC service/proto_convert.cc service/request_checks.cc)
+add_library(clearflow::request_checks ALIAS clearflow_request_checks)
+target_include_directories(clearflow_request_checks PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(clearflow_request_checks PUBLIC clearflow::proto clearflow::field
+                      clearflow::integrate clearflow::surface clearflow::render
+                      PRIVATE clearflow::status clearflow::warnings)
+
 add_library(clearflow_server_core STATIC
   dataset/dataset_name.cc
   dataset/dataset_registry.cc
@@ -19,7 +29,6 @@ add_library(clearflow_server_core STATIC
   service/interact_handler.cc
   service/operation_handlers.cc
   service/operation_registry.cc
-  service/proto_convert.cc
   service/render_handler.cc
   service/scene_builder.cc
   service/serve.cc
@@ -31,6 +40,7 @@ add_library(clearflow::server_core ALIAS clearflow_server_core)
 target_include_directories(clearflow_server_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(clearflow_server_core PUBLIC clearflow::field clearflow::io clearflow::derived
                       clearflow::analytic clearflow::integrate clearflow::surface clearflow::visibility clearflow::render clearflow::proto
+                      clearflow::request_checks
                       nlohmann_json::nlohmann_json Boost::headers Threads::Threads
                       PRIVATE clearflow::warnings)
 

@@ -268,7 +268,7 @@ absl::StatusOr<VtkXmlFile> OpenVtkXml(absl::string_view path, absl::string_view 
 }
 
 absl::StatusOr<RawArray> DecodeDataArray(const VtkXmlFile& file, const XmlElement& e,
-                                         int64_t tuples) {
+                                         int64_t tuples, uint64_t max_bytes) {
   RawArray raw;
   const std::string label = ArrayLabel(e);
   if (const std::string* name = e.Attribute("Name")) raw.name = *name;
@@ -303,6 +303,12 @@ absl::StatusOr<RawArray> DecodeDataArray(const VtkXmlFile& file, const XmlElemen
   const std::string* format = e.Attribute("format");
   if (!format)
     return FileError(file.path, e.offset, absl::StrCat(label, " has no format attribute"));
+  // ascii values are held as 8-byte numbers.
+  const uint64_t decoded_bytes = *format == "ascii" ? count * 8 : nbytes;
+  if (decoded_bytes > max_bytes)
+    return FileError(file.path, e.offset,
+                     absl::StrCat(label, " decodes to ", decoded_bytes,
+                                  " bytes, above the limit of ", max_bytes, " left for it"));
   if (*format == "ascii") {
     if (absl::Status s = ParseAscii(file, e, label, count, raw); !s.ok()) return s;
   } else if (*format == "binary") {

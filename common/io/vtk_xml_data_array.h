@@ -53,9 +53,11 @@ struct RawArray {
 inline constexpr int kMaxComponents = 1024;
 
 // Decodes `element` (a <DataArray>) holding `tuples` tuples. Errors name the file, the byte
-// offset and the array.
+// offset and the array; InvalidArgument before anything is allocated or inflated when the array
+// would decode to more than `max_bytes` (what a caller's limit has left).
 absl::StatusOr<RawArray> DecodeDataArray(const VtkXmlFile& file, const XmlElement& element,
-                                         int64_t tuples);
+                                         int64_t tuples,
+                                         uint64_t max_bytes = UINT64_MAX);
 
 // Converts to a float32 point array (1, 3 or 9 components). NaN/Inf values are kept: the
 // reader's FinishSnapshot makes their points invalid.

@@ -12,6 +12,7 @@
 #include "server/service/clearflow_service.h"
 #include "server/service/guarded.h"
 #include "server/service/proto_convert.h"
+#include "server/service/request_checks.h"
 
 namespace clearflow::server {
 namespace {
@@ -54,19 +55,9 @@ absl::Status ClearFlowServiceImpl::HandleStreamlines(const v1::ComputeStreamline
                                                      v1::ComputeStreamlinesResponse& response,
                                                      Call* call) {
   const auto start = Clock::now();
-  if (request.seeds_size() == 0)
-    return absl::InvalidArgumentError("seeds must hold at least 1 point");
-  if (request.seeds_size() > integrate::kMaxSeeds)
-    return absl::ResourceExhaustedError(absl::StrCat("seeds holds ", request.seeds_size(),
-                                                     " points, above the limit of ",
-                                                     integrate::kMaxSeeds));
-  std::vector<math::Vec3> seeds;
-  seeds.reserve(size_t(request.seeds_size()));
-  for (int i = 0; i < request.seeds_size(); ++i) {
-    ASSIGN_OR_RETURN(math::Vec3 seed, FromProto(request.seeds(i), absl::StrCat("seeds[", i, "]")));
-    seeds.push_back(seed);
-  }
-  ASSIGN_OR_RETURN(integrate::CurveParams params, FromProto(request.params()));
+  ASSIGN_OR_RETURN(StreamlinesInput input, CheckStreamlinesRequest(request));
+  const std::vector<math::Vec3>& seeds = input.seeds;
+  integrate::CurveParams& params = input.params;
   if (!request.session().empty()) RETURN_IF_ERROR(sessions_.Get(request.session()).status());
   RETURN_IF_ERROR(Stage(call, "load", 0, 0.05));
   ASSIGN_OR_RETURN(auto fields, registry_.Derived(request.dataset(), request.step()));

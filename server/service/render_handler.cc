@@ -7,6 +7,7 @@
 #include "server/render/image.h"
 #include "server/service/clearflow_service.h"
 #include "server/service/guarded.h"
+#include "server/service/request_checks.h"
 #include "server/service/scene_builder.h"
 
 namespace clearflow::server {
@@ -30,13 +31,8 @@ grpc::Status ClearFlowServiceImpl::Render(grpc::ServerContext* context,
 
 absl::Status ClearFlowServiceImpl::HandleRender(const v1::RenderRequest& request,
                                                 v1::RenderResponse& response, Call* call) {
-  ASSIGN_OR_RETURN(const auto size, ImageSize(request.width(), request.height()));
+  ASSIGN_OR_RETURN(const auto size, CheckRenderRequest(request));
   const auto [width, height] = size;
-  if (request.items_size() == 0)
-    return absl::InvalidArgumentError("items must name at least one object to draw");
-  if (request.png_level() > 9)
-    return absl::InvalidArgumentError(
-        absl::StrCat("png_level must be in [0, 9], got ", request.png_level()));
 
   RETURN_IF_ERROR(Stage(call, "scene", 0, 0.2));
   ASSIGN_OR_RETURN(render::Scene scene, BuildScene(sessions_, request.session(), request.items()));

@@ -1,4 +1,5 @@
-// BuildScene / BuildCamera: what Render did inline, shared with Interact.
+// BuildScene / BuildCamera: what Render did inline, shared with Interact. The checks that need
+// only the message are request_checks.h's, so the fuzz targets run them too.
 #include "server/service/scene_builder.h"
 
 #include <cmath>
@@ -11,18 +12,6 @@
 
 namespace clearflow::server {
 namespace {
-
-absl::StatusOr<render::ColorMapId> ParseColorMap(const std::string& name, int item) {
-  std::string known;
-  for (int i = 0; i < render::kNumColorMaps; ++i) {
-    const auto id = static_cast<render::ColorMapId>(i);
-    const std::string_view n = render::ColorMapName(id);
-    if (name == n) return id;
-    absl::StrAppend(&known, known.empty() ? "" : ", ", std::string(n));
-  }
-  return absl::InvalidArgumentError(
-      absl::StrCat("items[", item, "].color_map '", name, "' is unknown; known: ", known));
-}
 
 // One scalar per point: the component for scalars, the magnitude otherwise.
 absl::StatusOr<std::vector<float>> PointScalars(const SessionObject& object,
@@ -64,16 +53,6 @@ Eigen::Vector3f VectorAt(const mesh::DataArray& a, int64_t point) {
 
 }  // namespace
 
-absl::StatusOr<std::pair<int, int>> ImageSize(uint32_t w, uint32_t h) {
-  const int width = w == 0 ? 1024 : int(w);
-  const int height = h == 0 ? 768 : int(h);
-  const int max_side = render::kMaxImageSide;
-  if (w > uint32_t(max_side) || h > uint32_t(max_side))
-    return absl::InvalidArgumentError(
-        absl::StrCat("width and height must be in [1, ", max_side, "], got ", width, "x", height));
-  return std::pair<int, int>(width, height);
-}
-
 absl::StatusOr<render::Scene> BuildScene(SessionStore& sessions, const std::string& session,
                                          const RenderItems& items) {
   if (items.empty())
@@ -99,6 +78,7 @@ absl::StatusOr<render::Scene> BuildScene(SessionStore& sessions, const std::stri
   render::Scene scene;
   for (int i = 0; i < items.size(); ++i) {
     const v1::RenderItem& item = items[i];
+    RETURN_IF_ERROR(CheckRenderItem(item, i));
     const SessionObject& object = *objects[size_t(i)];
     const bool is_lines = object.geometry.NumLines() > 0 && object.geometry.triangles.empty();
     render::ColorMapId map = is_lines ? render::ColorMapId::kYlOrRd : render::ColorMapId::kYlGnBu;
@@ -106,17 +86,11 @@ absl::StatusOr<render::Scene> BuildScene(SessionStore& sessions, const std::stri
       ASSIGN_OR_RETURN(map, ParseColorMap(item.color_map(), i));
     }
     const double opacity = item.opacity() == 0 ? 1.0 : item.opacity();
-    if (!(opacity > 0 && opacity <= 1))
-      return absl::InvalidArgumentError(
-          absl::StrCat("items[", i, "].opacity must be in (0, 1], got ", item.opacity()));
     render::Coloring coloring;
     coloring.color_map = map;
     if (item.color_size() == 3)
       coloring.flat_color =
           render::Rgba(float(item.color(0)), float(item.color(1)), float(item.color(2)), 1.0f);
-    else if (item.color_size() != 0)
-      return absl::InvalidArgumentError(
-          absl::StrCat("items[", i, "].color must have 3 entries (RGB), got ", item.color_size()));
     std::vector<float> scalars;
     if (!item.color_by().empty()) {
       ASSIGN_OR_RETURN(scalars, PointScalars(object, item.color_by(), i));
@@ -127,9 +101,6 @@ absl::StatusOr<render::Scene> BuildScene(SessionStore& sessions, const std::stri
       if (item.range_size() == 2) {
         smin = float(item.range(0));
         smax = float(item.range(1));
-      } else if (item.range_size() != 0) {
-        return absl::InvalidArgumentError(
-            absl::StrCat("items[", i, "].range must have 2 entries, got ", item.range_size()));
       }
       coloring.range_min = smin;
       coloring.range_max = smax;
@@ -155,11 +126,7 @@ absl::StatusOr<render::Scene> BuildScene(SessionStore& sessions, const std::stri
     if (g.NumLines() > 0) {
       render::Polylines lines;
       lines.name = object.name;
-      const v1::LineStyle style = item.line_style();
-      if (style != v1::LINE_STYLE_UNSPECIFIED && style != v1::LINE_STYLE_TUBE && style != v1::LINE_STYLE_LINE &&
-          style != v1::LINE_STYLE_RIBBON)
-        return absl::InvalidArgumentError(absl::StrCat("items[", i, "].line_style ", int(style),
-                                                       " is not one of TUBE (1), LINE (2), RIBBON (3)"));
+      const v1::LineStyle style = item.line_style();  // known: CheckRenderItem
       const bool ribbon = style == v1::LINE_STYLE_RIBBON, lit_line = style == v1::LINE_STYLE_LINE;
       lines.style = ribbon ? render::LineStyle::kRibbon : lit_line ? render::LineStyle::kLitLine : render::LineStyle::kTube;
       lines.width = item.line_width() > 0 ? float(item.line_width())
@@ -208,20 +175,15 @@ absl::StatusOr<render::Scene> BuildScene(SessionStore& sessions, const std::stri
 absl::StatusOr<render::Camera> BuildCamera(const v1::Camera& c,
                                            const std::pair<render::Vec3f, render::Vec3f>& bounds,
                                            int width, int height) {
+  RETURN_IF_ERROR(CheckCamera(c));
   render::Camera camera;
   camera.azimuth_deg = float(c.azimuth_deg());
   camera.elevation_deg = float(c.elevation_deg());
-  if (!std::isfinite(camera.azimuth_deg) || !std::isfinite(camera.elevation_deg) ||
-      std::abs(camera.elevation_deg) >= 90.0f)
-    return absl::InvalidArgumentError(
-        "camera.azimuth_deg must be finite and camera.elevation_deg in (-90, 90)");
   camera.projection =
       c.orthographic() ? render::Projection::kOrthographic : render::Projection::kPerspective;
   const auto& [blo, bhi] = bounds;
   camera.FitToBounds(blo, bhi, float(width) / float(height));
   const double zoom = c.zoom() == 0 ? 1.0 : c.zoom();
-  if (!(zoom > 0 && std::isfinite(zoom)))
-    return absl::InvalidArgumentError(absl::StrCat("camera.zoom must be > 0, got ", c.zoom()));
   camera.distance /= float(zoom);
   camera.ortho_height /= float(zoom);
   if (c.has_pivot())

@@ -10,6 +10,7 @@
 #include "clearflow/v1/clearflow_service.pb.h"
 #include "server/render/camera.h"
 #include "server/render/scene.h"
+#include "server/service/request_checks.h"  // ImageSize, CheckRenderItem, CheckCamera
 #include "server/session/session_store.h"
 
 namespace clearflow::server {
@@ -17,19 +18,16 @@ namespace clearflow::server {
 using RenderItems = google::protobuf::RepeatedPtrField<v1::RenderItem>;
 
 // The items' objects (all in `session` when it is non-empty) styled as the items say.
-// InvalidArgument naming items[i] for a bad colour map, array, opacity, colour or range, or
-// when nothing is drawable; NotFound for unknown objects.
+// InvalidArgument naming items[i] for a bad style (CheckRenderItem) or array, or when nothing
+// is drawable; NotFound for unknown objects.
 absl::StatusOr<render::Scene> BuildScene(SessionStore& sessions, const std::string& session,
                                          const RenderItems& items);
 
 // The camera fitted to `bounds` at width / height, then turned, zoomed and pivoted as `camera`
-// says. InvalidArgument for a non-finite azimuth, |elevation| >= 90 or zoom <= 0.
+// says. InvalidArgument for what CheckCamera refuses.
 absl::StatusOr<render::Camera> BuildCamera(const v1::Camera& camera,
                                            const std::pair<render::Vec3f, render::Vec3f>& bounds,
                                            int width, int height);
 
-// Requested size with the defaults (0 -> 1024 x 768) applied; InvalidArgument past
-// render::kMaxImageSide.
-absl::StatusOr<std::pair<int, int>> ImageSize(uint32_t width, uint32_t height);
 
 }  // namespace clearflow::server

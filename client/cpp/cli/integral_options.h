@@ -9,6 +9,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "client/cpp/cli/cli_context.h"
+#include "client/cpp/cli/seeds_csv.h"  // ParsePoint, ParseSeedLine, ReadSeedsCsv
 
 namespace clearflow::cli {
 
@@ -39,15 +40,6 @@ void AddFieldOptions(CLI::App* command, IntegrationOptions& o);
 // --out is required unless the result stays in a session.
 absl::Status CheckOutput(const IntegrationOptions& o);
 v1::IntegrationParams ToParams(const IntegrationOptions& o);
-
-// "x,y,z"; errors name `where`.
-absl::StatusOr<v1::Vec3> ParsePoint(absl::string_view text, const std::string& where);
-// "x0,y0,z0:x1,y1,z1" into the two ends; errors name `option`.
-absl::Status ParseSeedLine(const std::string& text, const std::string& option, v1::Vec3* start,
-                           v1::Vec3* end);
-// One x,y,z seed a line; blank lines, '#' comments and a non-numeric header line are skipped.
-absl::Status ReadSeedsCsv(const std::string& path,
-                          google::protobuf::RepeatedPtrField<v1::Vec3>* seeds);
 
 // dataset, session, omit_geometry (no --out) and params, which every integral request has.
 template <typename Request>

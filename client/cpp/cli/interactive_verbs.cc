@@ -22,6 +22,7 @@
 #include "absl/strings/strip.h"
 #include "client/cpp/cli/cli_context.h"
 #include "client/cpp/cli/integral_options.h"
+#include "client/cpp/cli/steps_file.h"
 #include "client/cpp/live_view.h"
 
 namespace clearflow::cli {
@@ -29,247 +30,18 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-struct InteractiveOptions {
-  std::string session;
+// The steps file's defaults (session, size, camera, line style) come from these options too.
+struct InteractiveOptions : StepsOptions {
   std::vector<std::string> items;
   int frames = 36;
-  double azimuth = 30, azimuth_step = 10, elevation = 25, zoom = 1;
+  double azimuth_step = 10;
   double rate_hz = 0;  // 0 = send as fast as possible
-  uint32_t width = 1024, height = 768;
-  bool silhouettes = false, lines = false, ribbons = false, legend = false;
+  bool silhouettes = false;
   std::string out_dir;
   std::string live_view;  // HOST:PORT of the browser live view, empty = none
   bool control = false;   // the live view's drag / wheel move the camera, until interrupted
   std::string steps;  // script of changes, one request a line
 };
-
-// --- scripted steps ----------------------------------------------------------------------
-//
-// A steps file holds one request a line: KEY=VALUE changes applied to the current state, then
-// the request is sent. '#' starts a comment; a blank line re-sends the current state.
-//   camera:  azimuth=DEG elevation=DEG zoom=F
-//   live object (drawn as item "live/live", recomputed by the server when its recipe changes):
-//            kind=streamlines|stream-surface|pathlines|path-surface dataset=NAME
-//            rake=x0,y0,z0:x1,y1,z1 count=N (seeds on the rake; streamlines, path lines)
-//            seed=x,y,z (moves the rake's / seed line's midpoint there)
-//            seed-line=x0,y0,z0:x1,y1,z1 seed-points=N length=L (surfaces)
-//            time-step=K (field step) seed-time=T (path lines / surfaces) step=H max-steps=N
-//   style of the live item (or of the first --item without a live object):
-//            color-by=ARRAY color-map=NAME opacity=F
-
-struct LiveSpec {
-  std::string kind, dataset;
-  v1::Vec3 a, b;  // rake or seed line
-  uint32_t count = 1, seed_points = 0, time_step = 0, max_steps = 0;
-  double length = 0, step = 0, seed_time = NAN;
-};
-
-struct ScriptState {
-  v1::Camera camera;
-  bool has_live = false;
-  LiveSpec live;
-  v1::RenderItem style;  // color_by, color_map, opacity of the live (or first) item
-};
-
-// `ribbons`: live streamlines also sample the vorticity, so that their ribbons spin with the flow.
-v1::LiveObject ToLiveObject(const LiveSpec& l, bool ribbons) {
-  v1::LiveObject o;
-  o.set_id("live");
-  v1::IntegrationParams params;
-  params.set_step(l.step);
-  params.set_max_steps(l.max_steps);
-  const bool rake = l.kind == "streamlines" || l.kind == "pathlines";
-  if (rake) {
-    *o.mutable_rake()->mutable_start() = l.a;
-    *o.mutable_rake()->mutable_end() = l.b;
-    o.mutable_rake()->set_count(l.count);
-  }
-  if (l.kind == "streamlines") {
-    v1::ComputeStreamlinesRequest* r = o.mutable_streamlines();
-    r->set_dataset(l.dataset);
-    r->set_step(l.time_step);
-    *r->mutable_params() = params;
-    if (ribbons) r->add_attributes("vorticity");
-  } else if (l.kind == "pathlines") {
-    v1::ComputePathlinesRequest* r = o.mutable_pathlines();
-    r->set_dataset(l.dataset);
-    if (!std::isnan(l.seed_time)) r->set_seed_time(l.seed_time);
-    *r->mutable_params() = params;
-  } else if (l.kind == "stream-surface") {
-    v1::ComputeStreamSurfaceRequest* r = o.mutable_stream_surface();
-    r->set_dataset(l.dataset);
-    r->set_step(l.time_step);
-    *r->mutable_seed_start() = l.a;
-    *r->mutable_seed_end() = l.b;
-    r->set_seed_points(l.seed_points);
-    r->set_length(l.length);
-    *r->mutable_params() = params;
-  } else {
-    v1::ComputePathSurfaceRequest* r = o.mutable_path_surface();
-    r->set_dataset(l.dataset);
-    if (!std::isnan(l.seed_time)) r->set_seed_time(l.seed_time);
-    *r->mutable_seed_start() = l.a;
-    *r->mutable_seed_end() = l.b;
-    r->set_seed_points(l.seed_points);
-    r->set_length(l.length);
-    *r->mutable_params() = params;
-  }
-  return o;
-}
-
-// Applies one KEY=VALUE change; `recipe` / `style` say what the change touched.
-absl::Status ApplyChange(absl::string_view key, absl::string_view value, ScriptState& st,
-                         bool& recipe, bool& style) {
-  const std::string k(key), v(value);
-  auto number = [&](double* out) {
-    return absl::SimpleAtod(value, out)
-               ? absl::OkStatus()
-               : absl::InvalidArgumentError(absl::StrCat(k, "='", v, "' is not a number"));
-  };
-  auto count = [&](uint32_t* out) {
-    return absl::SimpleAtoi(value, out) ? absl::OkStatus()
-                                        : absl::InvalidArgumentError(absl::StrCat(
-                                              k, "='", v, "' is not a non-negative integer"));
-  };
-  double d;
-  if (k == "azimuth" || k == "elevation" || k == "zoom") {
-    if (absl::Status s = number(&d); !s.ok()) return s;
-    if (k == "azimuth") st.camera.set_azimuth_deg(d);
-    if (k == "elevation") st.camera.set_elevation_deg(d);
-    if (k == "zoom") st.camera.set_zoom(d);
-    return absl::OkStatus();
-  }
-  if (k == "color-by" || k == "color-map" || k == "opacity") {
-    style = true;
-    if (k == "color-by") st.style.set_color_by(v);
-    if (k == "color-map") st.style.set_color_map(v);
-    if (k == "opacity") {
-      if (absl::Status s = number(&d); !s.ok()) return s;
-      st.style.set_opacity(d);
-    }
-    return absl::OkStatus();
-  }
-  recipe = true;
-  LiveSpec& l = st.live;
-  if (k == "kind") {
-    if (v != "streamlines" && v != "stream-surface" && v != "pathlines" && v != "path-surface")
-      return absl::InvalidArgumentError(absl::StrCat(
-          "kind='", v, "': expected streamlines, stream-surface, pathlines or path-surface"));
-    st.has_live = true;
-    l.kind = v;
-    return absl::OkStatus();
-  }
-  if (k == "dataset") return l.dataset = v, absl::OkStatus();
-  if (k == "rake" || k == "seed-line") return ParseSeedLine(v, k, &l.a, &l.b);
-  if (k == "seed") {
-    auto p = ParsePoint(value, k);
-    if (!p.ok()) return p.status();
-    // Translate so that the midpoint lands on the point.
-    const double dx = p->x() - 0.5 * (l.a.x() + l.b.x()), dy = p->y() - 0.5 * (l.a.y() + l.b.y()),
-                 dz = p->z() - 0.5 * (l.a.z() + l.b.z());
-    for (v1::Vec3* e : {&l.a, &l.b}) {
-      e->set_x(e->x() + dx);
-      e->set_y(e->y() + dy);
-      e->set_z(e->z() + dz);
-    }
-    return absl::OkStatus();
-  }
-  if (k == "count") return count(&l.count);
-  if (k == "seed-points") return count(&l.seed_points);
-  if (k == "time-step") return count(&l.time_step);
-  if (k == "max-steps") return count(&l.max_steps);
-  if (k == "length") return number(&l.length);
-  if (k == "step") return number(&l.step);
-  if (k == "seed-time") return number(&l.seed_time);
-  recipe = false;
-  return absl::InvalidArgumentError(absl::StrCat(
-      "unknown key '", k, "' (camera: azimuth elevation zoom; style: color-by color-map "
-      "opacity; live object: kind dataset rake count seed seed-line seed-points length "
-      "time-step seed-time step max-steps)"));
-}
-
-// The items of the scene: the --item ones, then the live object's, styled as the script says.
-std::vector<v1::RenderItem> ScriptItems(const std::vector<v1::RenderItem>& fixed,
-                                        const ScriptState& st) {
-  std::vector<v1::RenderItem> items = fixed;
-  if (st.has_live) {
-    v1::RenderItem item;
-    item.set_object("live/live");
-    items.push_back(item);
-  }
-  if (!items.empty()) {
-    v1::RenderItem& target = st.has_live ? items.back() : items.front();
-    if (!st.style.color_by().empty()) target.set_color_by(st.style.color_by());
-    if (!st.style.color_map().empty()) target.set_color_map(st.style.color_map());
-    if (st.style.opacity() != 0) target.set_opacity(st.style.opacity());
-  }
-  return items;
-}
-
-// One request per script line. The first carries the scene; later ones carry the live object
-// only when its recipe changed and the items only when the style changed.
-absl::StatusOr<std::vector<v1::InteractRequest>> ReadSteps(
-    const std::string& path, const InteractiveOptions& o,
-    const std::vector<v1::RenderItem>& fixed) {
-  std::ifstream in(path);
-  if (!in) return absl::NotFoundError(absl::StrCat("cannot read steps file ", path));
-  ScriptState st;
-  st.camera.set_azimuth_deg(o.azimuth);
-  st.camera.set_elevation_deg(o.elevation);
-  st.camera.set_zoom(o.zoom);
-  std::vector<v1::InteractRequest> out;
-  std::string line;
-  int number = 0;
-  constexpr size_t kMaxSteps = 100'000;
-  while (std::getline(in, line)) {
-    ++number;
-    absl::string_view text = line;
-    if (size_t hash = text.find('#'); hash != absl::string_view::npos) text = text.substr(0, hash);
-    text = absl::StripAsciiWhitespace(text);
-    if (text.empty() && line.find('#') != std::string::npos) continue;  // a comment line
-    bool recipe = out.empty(), style = out.empty();
-    for (absl::string_view token : absl::StrSplit(text, ' ', absl::SkipWhitespace())) {
-      const size_t eq = token.find('=');
-      if (eq == absl::string_view::npos)
-        return absl::InvalidArgumentError(
-            absl::StrCat(path, ":", number, ": expected KEY=VALUE, got '", token, "'"));
-      if (absl::Status s = ApplyChange(token.substr(0, eq), token.substr(eq + 1), st, recipe,
-                                       style);
-          !s.ok())
-        return absl::InvalidArgumentError(absl::StrCat(path, ":", number, ": ", s.message()));
-    }
-    if (out.size() >= kMaxSteps)
-      return absl::InvalidArgumentError(
-          absl::StrCat(path, " holds more than ", kMaxSteps, " steps"));
-    v1::InteractRequest request;
-    if (out.empty()) {
-      request.set_session(o.session);
-      request.set_width(o.width);
-      request.set_height(o.height);
-    }
-    if (st.has_live && recipe) {
-      if (st.live.dataset.empty())
-        return absl::InvalidArgumentError(
-            absl::StrCat(path, ":", number, ": the live object needs dataset=NAME"));
-      *request.add_live() = ToLiveObject(st.live, o.ribbons);
-    }
-    if (style || (recipe && out.empty()))
-      for (v1::RenderItem& item : ScriptItems(fixed, st)) {
-        item.set_legend(o.legend && !item.color_by().empty());
-        if (o.lines) item.set_line_style(v1::LINE_STYLE_LINE);
-        if (o.ribbons) item.set_line_style(v1::LINE_STYLE_RIBBON);
-        *request.add_items() = item;
-      }
-    *request.mutable_camera() = st.camera;
-    out.push_back(std::move(request));
-  }
-  if (out.empty()) return absl::InvalidArgumentError(absl::StrCat(path, " holds no step"));
-  if (out.front().items_size() == 0)
-    return absl::InvalidArgumentError(absl::StrCat(
-        path, ": nothing to draw: give --item or define a live object (kind=... dataset=...) "
-              "on the first line"));
-  return out;
-}
 
 // --control runs until SIGINT / SIGTERM: the writer polls this flag (a signal handler may only set it).
 std::atomic<bool> g_interrupted{false};
