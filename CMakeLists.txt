@@ -66,8 +66,10 @@ if(CLEARFLOW_FUZZ)
   endif()
   # Coverage for libFuzzer in every ClearFlow object; the fuzz binaries add -fsanitize=fuzzer
   # (libFuzzer's main) at link time.
+  # -O1 (after the build type's -O3, so it wins) and assertions on: libFuzzer's advice, and
+  # the build takes half the time.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
-                      -fno-omit-frame-pointer -g)
+                      -fno-omit-frame-pointer -g -O1 -UNDEBUG)
   add_link_options(-fsanitize=address,undefined)
   add_subdirectory(common EXCLUDE_FROM_ALL)
   add_subdirectory(proto EXCLUDE_FROM_ALL)

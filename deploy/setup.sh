@@ -4,17 +4,24 @@
 #   deploy/setup.sh                  install + configure + build (Release)
 #   deploy/setup.sh --no-build       install only
 #   deploy/setup.sh --test-packages  also what only the tests need (deploy/test.sh passes it)
+#   deploy/setup.sh --fuzz-packages  also clang 14 and libFuzzer (the CLEARFLOW_FUZZ build)
 # CLEARFLOW_SANITIZE=address,undefined builds an instrumented tree into build-asan/ instead
-# (RelWithDebInfo); CLEARFLOW_BUILD_DIR overrides the folder either way.
+# (RelWithDebInfo); CLEARFLOW_FUZZ=1 installs the fuzz packages and builds the libFuzzer
+# targets into build-fuzz/ (clang++-14, -DCLEARFLOW_FUZZ=ON; `ctest --test-dir build-fuzz -L
+# fuzz` runs them). CLEARFLOW_BUILD_DIR overrides the folder either way.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build=1
 test_packages=0
+fuzz_packages=0
+fuzz=0
+case "${CLEARFLOW_FUZZ:-}" in 1|ON|on|yes) fuzz=1; fuzz_packages=1 ;; esac
 for arg in "$@"; do
   case "$arg" in
     --no-build) build=0 ;;
     --test-packages) test_packages=1 ;;
-    *) echo "setup: unknown option '$arg' (--no-build, --test-packages)" >&2; exit 2 ;;
+    --fuzz-packages) fuzz_packages=1 ;;
+    *) echo "setup: unknown option '$arg' (--no-build, --test-packages, --fuzz-packages)" >&2; exit 2 ;;
   esac
 done
 
@@ -31,6 +38,8 @@ packages=(
 )
 # Only for the tests: the live view page in a real browser (tests/e2e/live_view_browser_test.py).
 if [ "$test_packages" -eq 1 ]; then packages+=(chromium); fi
+# Only for the fuzz build: clang with libFuzzer and the sanitizer runtimes, its OpenMP.
+if [ "$fuzz_packages" -eq 1 ]; then packages+=(clang-14 libclang-rt-14-dev llvm-14 libomp-14-dev); fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -46,6 +55,14 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 [ "$build" -eq 1 ] || exit 0
+
+if [ "$fuzz" -eq 1 ]; then
+  build_dir="${CLEARFLOW_BUILD_DIR:-$here/build-fuzz}"
+  cmake -S "$here" -B "$build_dir" -G Ninja -DCLEARFLOW_FUZZ=ON \
+    -DCMAKE_CXX_COMPILER=clang++-14 >/dev/null
+  cmake --build "$build_dir" -j "${CLEARFLOW_JOBS:-2}"
+  exit 0
+fi
 
 sanitize="${CLEARFLOW_SANITIZE:-}"
 if [ -n "$sanitize" ]; then

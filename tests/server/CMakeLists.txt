@@ -10,6 +10,7 @@ target_include_directories(clearflow_server_tests PRIVATE ${PROJECT_SOURCE_DIR})
 clearflow_add_test(clearflow_server_core_tests
                    SOURCES worker_pool_test.cc operation_registry_test.cc derived_cache_test.cc
                            session_store_test.cc proto_convert_test.cc scene_builder_test.cc
+                           request_checks_test.cc
                    LIBS clearflow::server_core LABEL unit)
 
 # Dataset names and the registry over a hostile data root: confinement to the root, messages

@@ -349,7 +349,7 @@ TEST(SceneCameraTest, CameraIsFittedThenTurnedAndZoomed) {
   bad.set_azimuth_deg(0);
   bad.set_zoom(-1);
   ExpectError(BuildCamera(bad, box, 400, 300).status(), absl::StatusCode::kInvalidArgument,
-              {"camera.zoom must be > 0, got -1"});
+              {"camera.zoom must be in [1e-06, 1e+06] (0 = 1), got -1"});
 }
 
 }  // namespace
