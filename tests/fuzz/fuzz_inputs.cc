@@ -1,5 +1,10 @@
 #include "tests/fuzz/fuzz_inputs.h"
 
+#include <cstdint>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+
 #include "client/cpp/cli/seeds_csv.h"
 #include "client/cpp/cli/steps_file.h"
 #include "clearflow/v1/clearflow_service.pb.h"
@@ -8,6 +13,7 @@
 #include "common/io/vti_reader.h"
 #include "common/io/vtk_legacy_reader.h"
 #include "common/io/vtp_reader.h"
+#include "common/mesh/poly_data.h"
 #include "server/service/request_checks.h"
 #include "tests/fuzz/scratch_root.h"
 
@@ -37,8 +43,42 @@ absl::Status FuzzNrrdDetached(absl::string_view bytes) {
   return io::ReadNrrd(root.Write("fuzz.nhdr", bytes), root.scope()).status();
 }
 
+namespace {
+
+// What the renderer and the session store index by without checking again: an accepted .vtp
+// must hold to it, else a later draw reads out of bounds. A broken invariant is an Internal
+// status, which IsCleanStatus counts as a finding.
+absl::Status CheckPolyDataShape(const mesh::PolyData& poly) {
+  const auto broken = [](absl::string_view what) {
+    return absl::InternalError(absl::StrCat("ParseVtp accepted a PolyData whose ", what));
+  };
+  const std::vector<int64_t>& offsets = poly.line_offsets;
+  if (offsets.empty() || offsets.front() != 0 ||
+      offsets.back() != int64_t(poly.line_connectivity.size()))
+    return broken("line offsets do not span the connectivity");
+  for (size_t l = 1; l < offsets.size(); ++l)
+    if (offsets[l] < offsets[l - 1]) return broken("line offsets decrease");
+  for (int64_t p : poly.line_connectivity)
+    if (p < 0 || p >= poly.NumPoints()) return broken("line connectivity leaves the points");
+  for (const auto& t : poly.triangles)
+    for (int64_t p : t)
+      if (p < 0 || p >= poly.NumPoints()) return broken("triangles leave the points");
+  const size_t cells = size_t(poly.NumLines()) + poly.triangles.size();
+  for (const mesh::DataArray& a : poly.point_data)
+    if (a.components < 1 || a.values.size() != size_t(a.components) * poly.points.size())
+      return broken(absl::StrCat("point array '", a.name, "' is not one tuple per point"));
+  for (const mesh::DataArray& a : poly.cell_data)
+    if (a.components < 1 || a.values.size() != size_t(a.components) * cells)
+      return broken(absl::StrCat("cell array '", a.name, "' is not one tuple per cell"));
+  return absl::OkStatus();
+}
+
+}  // namespace
+
 absl::Status FuzzVtpImport(absl::string_view bytes) {
-  return io::ParseVtp(bytes, "ImportObjectRequest.vtp").status();
+  absl::StatusOr<mesh::PolyData> poly = io::ParseVtp(bytes, "ImportObjectRequest.vtp");
+  if (!poly.ok()) return poly.status();
+  return CheckPolyDataShape(*poly);
 }
 
 absl::Status FuzzSeedsCsv(absl::string_view bytes) {

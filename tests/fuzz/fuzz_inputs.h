@@ -31,7 +31,8 @@ absl::Status FuzzNrrdAttached(absl::string_view bytes);
 // A detached .nhdr header in the scratch root through ReadNrrd (confined); data.raw and
 // data.raw.gz lie beside it.
 absl::Status FuzzNrrdDetached(absl::string_view bytes);
-// .vtp bytes through ParseVtp, as ImportObject takes them.
+// .vtp bytes through ParseVtp, as ImportObject takes them; an accepted PolyData must be
+// consistent (offsets span the connectivity, indices in range, one tuple per point / cell).
 absl::Status FuzzVtpImport(absl::string_view bytes);
 // A seeds CSV through the CLI's ParseSeedsCsv.
 absl::Status FuzzSeedsCsv(absl::string_view bytes);

@@ -29,7 +29,7 @@ TEST(VtpLimitsTest, OffsetsAndConnectivityHaveOneComponent) {
   ExpectRefused(ParseRegression("offsets_two_components.vtp"),
                 "<Lines> offsets must have 1 component, got 2");
   ExpectRefused(ParseRegression("connectivity_two_components.vtp"),
-                "<Polys> connectivity must have 1 component, got 2");
+                "<Lines> connectivity must have 1 component, got 2");
 }
 
 TEST(VtpLimitsTest, ArraysDecodeWithinTheLimit) {
