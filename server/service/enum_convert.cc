@@ -40,6 +40,7 @@ v1::ObjectKind ObjectKindFromName(std::string_view kind) {
       {"streak_surface", v1::OBJECT_KIND_STREAK_SURFACE},
       {"time_surface", v1::OBJECT_KIND_TIME_SURFACE},
       {"imported", v1::OBJECT_KIND_IMPORTED},
+      {"glyphs", v1::OBJECT_KIND_GLYPHS},
   };
   return Lookup(kKinds, kind, v1::OBJECT_KIND_UNSPECIFIED);
 }

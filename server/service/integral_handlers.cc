@@ -12,6 +12,7 @@
 #include "server/service/clearflow_service.h"
 #include "server/service/guarded.h"
 #include "server/service/proto_convert.h"
+#include "server/service/request_checks.h"
 
 namespace clearflow::server {
 namespace {
@@ -58,8 +59,9 @@ absl::Status ClearFlowServiceImpl::HandleStreamlines(const v1::ComputeStreamline
                                                      v1::ComputeStreamlinesResponse& response,
                                                      Call* call) {
   const auto start = Clock::now();
-  ASSIGN_OR_RETURN(std::vector<math::Vec3> seeds, SeedsFromProto(request.seeds(), "seeds"));
-  ASSIGN_OR_RETURN(integrate::CurveParams params, FromProto(request.params()));
+  ASSIGN_OR_RETURN(StreamlinesInput input, CheckStreamlinesRequest(request));
+  const std::vector<math::Vec3>& seeds = input.seeds;
+  integrate::CurveParams& params = input.params;
   if (!request.session().empty()) RETURN_IF_ERROR(sessions_.Get(request.session()).status());
   RETURN_IF_ERROR(Stage(call, "load", 0, 0.05));
   ASSIGN_OR_RETURN(

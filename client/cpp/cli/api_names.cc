@@ -28,6 +28,7 @@ std::string ObjectKindName(v1::ObjectKind kind) {
     case v1::OBJECT_KIND_STREAK_SURFACE: return "streak_surface";
     case v1::OBJECT_KIND_TIME_SURFACE: return "time_surface";
     case v1::OBJECT_KIND_IMPORTED: return "imported";
+    case v1::OBJECT_KIND_GLYPHS: return "glyphs";
     default: return "unknown";
   }
 }

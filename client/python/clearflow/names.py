@@ -26,6 +26,7 @@ _KINDS = {
     pb.OBJECT_KIND_STREAK_SURFACE: "streak_surface",
     pb.OBJECT_KIND_TIME_SURFACE: "time_surface",
     pb.OBJECT_KIND_IMPORTED: "imported",
+    pb.OBJECT_KIND_GLYPHS: "glyphs",
 }
 _FORMATS = {
     pb.DATASET_FORMAT_BUILTIN: "builtin",

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "common/status/field_violation.h"
+
 namespace clearflow::glyphs {
 namespace {
 
@@ -31,7 +33,7 @@ TEST(TransferFunction, BadControlPointsNameTheField) {
     std::string field;
   };
   const std::vector<Case> cases = {
-      {{}, "attributes[0].relevance: "},
+      {{}, "attributes[0].relevance"},
       {{{0, 0}, {0, 1}}, "attributes[0].relevance.points[1].value"},
       {{{1, 0}, {0, 1}}, "attributes[0].relevance.points[1].value"},
       {{{nan, 0}}, "attributes[0].relevance.points[0].value"},
@@ -44,6 +46,9 @@ TEST(TransferFunction, BadControlPointsNameTheField) {
     ASSERT_FALSE(tf.ok()) << c.field;
     EXPECT_EQ(tf.status().code(), absl::StatusCode::kInvalidArgument);
     EXPECT_EQ(tf.status().message().find(c.field), 0u) << tf.status();
+    const auto violations = status::FieldViolationsOf(tf.status());
+    ASSERT_EQ(violations.size(), 1u) << tf.status();
+    EXPECT_EQ(violations[0].field, c.field);
   }
 }
 
