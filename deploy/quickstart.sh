@@ -100,6 +100,36 @@ PY
   cf render --session "$session" --item "$lines_obj" --item "$surface_obj" --depth-complexity \
      --out "$out/depth_complexity.png" | sed 's/^/  /'
 } >>"$summary" || echo "  (depth-complexity image unavailable: see $out/server.log)" >>"$summary"
+
+# Multi-aspect glyphs (Paper B, the thesis' Fig. 4.4): velocity arrows, vorticity glyphs and
+# strain ellipsoids as a regular grid of every sample, where the box preset's relevance says,
+# and with coherency-based pruning too; glyphs.json has the counts and the clutter of the stages.
+cf --json glyphs "$dataset" --preset box --threshold 0.9 >"$out/glyphs.json"
+everywhere=(--relevance velocity:velocity_magnitude:0=1 --relevance vorticity:velocity_magnitude:0=1
+            --relevance strain:velocity_magnitude:0=1)
+grid_obj="$(cf --json glyphs "$dataset" "${everywhere[@]}" --threshold 1 --no-clutter --session "$session" |
+            /usr/bin/python3 -c 'import json,sys; print(json.load(sys.stdin)["object"])')"
+relevant_obj="$(cf --json glyphs "$dataset" --preset box --threshold 1 --no-clutter --session "$session" |
+                /usr/bin/python3 -c 'import json,sys; print(json.load(sys.stdin)["object"])')"
+pruned_obj="$(cf --json glyphs "$dataset" --preset box --threshold 0.9 --no-clutter --session "$session" |
+              /usr/bin/python3 -c 'import json,sys; print(json.load(sys.stdin)["object"])')"
+{
+  echo
+  echo "Multi-aspect glyphs, preset box, tau 0.9 (glyphs.json):"
+  /usr/bin/python3 - "$out/glyphs.json" <<'PY'
+import json, sys
+g = json.load(open(sys.argv[1]))
+for a in g["attributes"]:
+    print(f"  {a['attribute']:9s} {a['relevant']:6d} relevant of {a['samples']} samples -> {a['glyphs']} glyphs")
+for stage in ("grid", "relevance", "pruned"):
+    c = g["clutter"][stage]
+    print(f"  clutter {stage:9s} {c['glyphs']:6d} glyphs: coverage {c['coverage']:.3f},"
+          f" depth complexity {c['depth_complexity_mean']:.2f}, occluded {c['occluded_fraction']:.3f}")
+PY
+  cf render --session "$session" --item "$grid_obj" --out "$out/glyphs_grid.png" | sed 's/^/  /'
+  cf render --session "$session" --item "$relevant_obj" --out "$out/glyphs_relevance.png" | sed 's/^/  /'
+  cf render --session "$session" --item "$pruned_obj" --legend --out "$out/glyphs_pruned.png" | sed 's/^/  /'
+} >>"$summary" || echo "  (glyph pictures unavailable: see $out/server.log)" >>"$summary"
 cf session-delete "$session"
 
 kill -TERM "$server_pid"; wait "$server_pid" 2>/dev/null || true

@@ -12,7 +12,7 @@ namespace {
 constexpr std::array<render::GlyphKind, glyphs::kNumGlyphAttributes> kKinds = {
     render::GlyphKind::kArrow, render::GlyphKind::kVorticity, render::GlyphKind::kStrainEllipsoid};
 constexpr std::array<const char*, glyphs::kNumGlyphAttributes> kLegendTitles = {
-    "velocity |u|", "vorticity |omega|", "strain rate |S|_F"};
+    "|u|", "|omega|", "|S|"};  // short: a legend is as wide as its title
 
 }  // namespace
 
@@ -45,7 +45,7 @@ void AddGlyphSets(const std::vector<glyphs::Glyph>& glyphs, absl::string_view na
         case glyphs::GlyphAttribute::kVelocity: {
           render::Vec3f v(g.value[0], g.value[1], g.value[2]);
           if (!(v.norm() > 0)) v = render::Vec3f::UnitZ();
-          const float length = 1.8f * radius;
+          const float length = 1.6f * radius;
           const render::Vec3f direction = v.normalized();
           set.instances.push_back(
               render::ArrowGlyph(centre - 0.5f * length * direction, direction, length, length, color));
@@ -53,13 +53,13 @@ void AddGlyphSets(const std::vector<glyphs::Glyph>& glyphs, absl::string_view na
         }
         case glyphs::GlyphAttribute::kVorticity:
           set.instances.push_back(render::VorticityGlyph(
-              centre, render::Vec3f(g.value[0], g.value[1], g.value[2]), 1.6f * radius, color));
+              centre, render::Vec3f(g.value[0], g.value[1], g.value[2]), 1.4f * radius, color));
           break;
         case glyphs::GlyphAttribute::kStrain: {
           Eigen::Matrix3f s;
           for (int i = 0; i < 3; ++i)
             for (int j = 0; j < 3; ++j) s(i, j) = g.value[3 * i + j];
-          set.instances.push_back(render::StrainEllipsoid(centre, s, 0.8f * radius, gain, color));
+          set.instances.push_back(render::StrainEllipsoid(centre, s, 0.45f * radius, gain, color));
           break;
         }
       }

@@ -3,10 +3,11 @@
 // sec. 1: velocity arrows in blues, vorticity glyphs in reds, strain ellipsoids in greens),
 // coloured by magnitude from 0 to the 95th percentile of the set's, each glyph as large as its region and as
 // opaque as its relevance (order-independent transparency below 1), and a legend per attribute.
-//   arrow       spans its region: length 1.8 radius through the centre, along the mean velocity
-//   vorticity   ring of diameter 1.6 radius in the plane normal to the mean vorticity
-//   ellipsoid   base radius 0.8 radius, axes exp(gain * lambda_i) with gain = 0.7 / max |lambda|
-//               over the set, so the most strained glyph stretches by e^0.7 = 2x
+//   arrow       length 1.6 radius through the centre, along the mean velocity
+//   vorticity   ring of diameter 1.4 radius in the plane normal to the mean vorticity
+//   ellipsoid   base radius 0.45 radius, axes exp(gain * lambda_i) with gain = 0.7 / max |lambda|
+//               over the set, so the most strained glyph stretches by e^0.7 = 2x (0.9 radius)
+// so that every glyph stays inside its region's sphere.
 #pragma once
 
 #include <vector>

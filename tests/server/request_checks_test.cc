@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "common/status/field_violation.h"
+
 #include <functional>
 #include <limits>
 #include <string>
@@ -113,7 +115,9 @@ TEST(RequestChecksTest, StreamlinesNeedFiniteSeedsAndValidParams) {
   EXPECT_EQ(in->seeds.size(), 1u);
   EXPECT_EQ(in->seeds[0].x(), 1.0);
   seed->set_y(kNaN);
-  EXPECT_EQ(CheckStreamlinesRequest(r).status().message(), "seeds[0] must have finite coordinates");
+  const absl::Status nan_seed = CheckStreamlinesRequest(r).status();
+  ASSERT_EQ(status::FieldViolationsOf(nan_seed).size(), 1u) << nan_seed;
+  EXPECT_EQ(status::FieldViolationsOf(nan_seed)[0].field, "seeds[0].y") << nan_seed;
   seed->set_y(0);
   r.mutable_params()->set_step_size(-1);
   EXPECT_EQ(CheckStreamlinesRequest(r).status().code(), absl::StatusCode::kInvalidArgument);
