@@ -8,6 +8,9 @@
 #   CLEARFLOW_SANITIZE=address,undefined
 #                                   builds into build-asan/ with ASan + UBSan and runs the same
 #                                   suite there (any report halts the test that caused it)
+#   CLEARFLOW_FUZZ=1                builds the libFuzzer targets into build-fuzz/ (clang 14) and
+#                                   runs `ctest -L fuzz` there: each target replays its regression
+#                                   inputs, then fuzzes for CLEARFLOW_FUZZ_SECONDS (default 20)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bash "$here/deploy/setup.sh" --test-packages
@@ -18,7 +21,11 @@ if [ -n "${CI:-}" ]; then
 fi
 build_dir=build
 timeout=300
-if [ -n "${CLEARFLOW_SANITIZE:-}" ]; then
+fuzz_args=()
+case "${CLEARFLOW_FUZZ:-}" in
+  1|ON|on|yes) build_dir="${CLEARFLOW_BUILD_DIR:-build-fuzz}"; fuzz_args=(-L fuzz) ;;
+esac
+if [ -n "${CLEARFLOW_SANITIZE:-}" ] && [ ${#fuzz_args[@]} -eq 0 ]; then
   build_dir="${CLEARFLOW_BUILD_DIR:-build-asan}"
   timeout=900
   # halt_on_error: the first report fails the test. Leaks inside Mesa's llvmpipe and the
@@ -31,7 +38,7 @@ fi
 log="$(mktemp)"
 trap 'rm -f "$log"' EXIT
 status=0
-ctest --test-dir "$build_dir" --output-on-failure -j 2 --timeout "$timeout" "$@" 2>&1 | tee "$log" ||
+ctest --test-dir "$build_dir" --output-on-failure -j 2 --timeout "$timeout" "${fuzz_args[@]}" "$@" 2>&1 | tee "$log" ||
   status=$?
 
 # ctest's own summary counts a skipped test as neither passed nor failed; say all three.
