@@ -87,6 +87,7 @@ std::string RecipeField(const v1::LiveObject& object) {
     case v1::LiveObject::kStreamSurface: return "stream_surface";
     case v1::LiveObject::kPathlines: return "pathlines";
     case v1::LiveObject::kPathSurface: return "path_surface";
+    case v1::LiveObject::kGlyphs: return "glyphs";
     default: return "recipe";
   }
 }
@@ -470,6 +471,8 @@ CallLabels LiveLabels(const v1::LiveObject& object, const std::string& session) 
       return {"InteractLivePathlines", session, object.pathlines().dataset()};
     case v1::LiveObject::kPathSurface:
       return {"InteractLivePathSurface", session, object.path_surface().dataset()};
+    case v1::LiveObject::kGlyphs:
+      return {"InteractLiveGlyphs", session, object.glyphs().dataset()};
     case v1::LiveObject::RECIPE_NOT_SET: break;
   }
   return {"InteractLive", session, ""};
@@ -520,10 +523,19 @@ grpc::ServerBidiReactor<v1::InteractRequest, v1::Frame>* ClearFlowServiceImpl::I
         RETURN_IF_ERROR(HandlePathSurface(request, response, call.control()));
         return response.object();
       }
+      case v1::LiveObject::kGlyphs: {
+        v1::ComputeGlyphsRequest request = object.glyphs();
+        request.set_session(session);
+        request.set_omit_geometry(true);
+        request.set_clutter(false);
+        v1::ComputeGlyphsResponse response;
+        RETURN_IF_ERROR(HandleGlyphs(request, response, &call));
+        return response.object();
+      }
       case v1::LiveObject::RECIPE_NOT_SET: break;
     }
     return absl::InvalidArgumentError(
-        "recipe is required: streamlines, stream_surface, pathlines or path_surface");
+        "recipe is required: streamlines, stream_surface, pathlines, path_surface or glyphs");
   };
   // ... as a request of its own, on the worker pool on the session's strand (RunRequest): a
   // live recomputation waits for the unary calls of its session that came before it (and they

@@ -233,6 +233,40 @@ TEST_F(LiveInteractE2eTest, CliStepsScriptChangesParameters) {
 
 // Live streamlines drawn as ribbons (the CLI then also samples their vorticity, so that they spin
 // with the flow): the stream serves frames.
+// Live glyphs: a new threshold recomputes the glyph set (the derived fields stay cached).
+TEST_F(LiveInteractE2eTest, CliLiveGlyphsFollowTheThreshold) {
+  const std::string steps = (dir_ / "glyph_steps.txt").string();
+  std::ofstream(steps) << "kind=glyphs dataset=builtin/abc preset=box threshold=0.8 stride=8\n"
+                          "azimuth=60\n"
+                          "threshold=0.97\n";
+  const CommandResult r = RunCommand(
+      {BinaryPath("clearflow"), "--server", server_->address(), "--json", "interactive",
+       "--session", session_, "--steps", steps, "--width", "200", "--height", "150",
+       "--out-dir", (dir_ / "glyph_frames").string()});
+  if (r.exit_code != 0 && SaysNoRenderer(r.err)) CLEARFLOW_SKIP_WITHOUT_RENDERER(r.err);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j.at("requests").get<int>(), 3);
+  int recomputed = 0;
+  for (const json& f : j.at("per_frame")) {
+    if (!f.at("recomputed").empty()) {
+      ++recomputed;
+      EXPECT_EQ(f.at("recomputed")[0].get<std::string>(), "live");
+    }
+  }
+  EXPECT_GE(recomputed, 1);
+  // The frame answering the new threshold (request 3) recomputed the set, coalesced or not.
+  const json& last = j.at("per_frame").back();
+  EXPECT_EQ(last.at("request_id").get<int>(), 3);
+  EXPECT_EQ(last.at("recomputed"), json::array({"live"})) << last.dump();
+  // A bad threshold ends the stream naming the field.
+  std::ofstream(steps) << "kind=glyphs dataset=builtin/abc threshold=2\n";
+  const CommandResult bad = RunCommand({BinaryPath("clearflow"), "--server", server_->address(),
+                                        "interactive", "--session", session_, "--steps", steps});
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find("glyphs.threshold"), std::string::npos) << bad.err;
+}
+
 TEST_F(LiveInteractE2eTest, CliRibbonsOfLiveStreamlines) {
   const std::string steps = (dir_ / "ribbon_steps.txt").string();
   std::ofstream(steps) << "kind=streamlines dataset=builtin/abc rake=1,1,1:3,3,1 count=6 step=0.05 "

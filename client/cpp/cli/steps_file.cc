@@ -18,6 +18,10 @@ struct LiveSpec {
   v1::Vec3 a, b;  // rake or seed line
   uint32_t count = 1, seed_points = 0, time_step = 0, max_steps = 0;
   double length = 0, step = 0, seed_time = NAN;
+  // kind=glyphs: preset, threshold (NaN = the server's default) and stride.
+  std::string preset = "box";
+  double threshold = NAN;
+  uint32_t stride = 0;
 };
 
 struct ScriptState {
@@ -31,6 +35,15 @@ struct ScriptState {
 v1::LiveObject ToLiveObject(const LiveSpec& l, bool ribbons) {
   v1::LiveObject o;
   o.set_id("live");
+  if (l.kind == "glyphs") {
+    v1::ComputeGlyphsRequest* r = o.mutable_glyphs();
+    r->set_dataset(l.dataset);
+    r->set_time_step(l.time_step);
+    r->set_preset(l.preset == "manifold" ? v1::GLYPH_PRESET_MANIFOLD : v1::GLYPH_PRESET_BOX);
+    if (!std::isnan(l.threshold)) r->set_threshold(l.threshold);
+    r->set_stride(l.stride);
+    return o;
+  }
   v1::IntegrationParams params;
   params.set_step_size(l.step);
   params.set_max_steps(l.max_steps);
@@ -108,9 +121,10 @@ absl::Status ApplyChange(absl::string_view key, absl::string_view value, ScriptS
   recipe = true;
   LiveSpec& l = st.live;
   if (k == "kind") {
-    if (v != "streamlines" && v != "stream-surface" && v != "pathlines" && v != "path-surface")
+    if (v != "streamlines" && v != "stream-surface" && v != "pathlines" && v != "path-surface" &&
+        v != "glyphs")
       return absl::InvalidArgumentError(absl::StrCat(
-          "kind='", v, "': expected streamlines, stream-surface, pathlines or path-surface"));
+          "kind='", v, "': expected streamlines, stream-surface, pathlines, path-surface or glyphs"));
     st.has_live = true;
     l.kind = v;
     return absl::OkStatus();
@@ -137,11 +151,18 @@ absl::Status ApplyChange(absl::string_view key, absl::string_view value, ScriptS
   if (k == "length") return number(&l.length);
   if (k == "step") return number(&l.step);
   if (k == "seed-time") return number(&l.seed_time);
+  if (k == "threshold") return number(&l.threshold);
+  if (k == "stride") return count(&l.stride);
+  if (k == "preset") {
+    if (v != "box" && v != "manifold")
+      return absl::InvalidArgumentError(absl::StrCat("preset='", v, "': expected box or manifold"));
+    return l.preset = v, absl::OkStatus();
+  }
   recipe = false;
   return absl::InvalidArgumentError(absl::StrCat(
       "unknown key '", k, "' (camera: azimuth elevation zoom; style: color-by color-map "
       "opacity; live object: kind dataset rake count seed seed-line seed-points length "
-      "time-step seed-time step max-steps)"));
+      "time-step seed-time step max-steps; glyphs: preset threshold stride)"));
 }
 
 // The items of the scene: the --item ones, then the live object's, styled as the script says.
