@@ -37,6 +37,9 @@ mesh::PolyData GlyphPolyData(const std::vector<Glyph>& glyphs) {
     poly.points[i] = glyphs[i].position.cast<float>();
     poly.verts[i] = int64_t(i);
   }
+  // PointArray appends to point_data: reserve first, or a later array would move (and dangle
+  // the references to) the earlier ones.
+  poly.point_data.reserve(9);
   auto& attribute = poly.PointArray("attribute", 1).values;
   auto& value = poly.PointArray("value", value_components).values;
   auto& direction = poly.PointArray("direction", 3).values;
