@@ -14,6 +14,7 @@
 #include "server/service/operation_registry.h"
 #include "server/service/stream_owner.h"
 #include "server/service/worker_pool.h"
+#include "server/service/glyph_clutter_cache.h"
 #include "server/session/session_store.h"
 
 namespace clearflow::server {
@@ -194,6 +195,7 @@ class ClearFlowServiceImpl final
   render::RenderThread* renderer_;
   std::string renderer_error_;
   size_t max_streams_ = 64;
+  GlyphClutterCache glyph_clutter_;  // glyph_handler.cc
   // Last, so that it goes first: the streams use everything above (interact_handler.cc).
   StreamOwner streams_;
 };

@@ -172,6 +172,21 @@ absl::StatusOr<v1::GlyphClutterStage> Clutter(const std::vector<glyphs::Glyph>& 
   return out;
 }
 
+// What the tau-independent stages depend on: the data, the sampling and each attribute's
+// detector and transfer function (the grid stage: the attributes only).
+std::string ClutterKey(const char* stage, const v1::ComputeGlyphsRequest& request, int stride,
+                       const std::vector<glyphs::AttributeLayout>& layouts) {
+  std::string key = absl::StrCat(stage, "|", request.dataset(), "|", request.time_step(), "|", stride);
+  for (const glyphs::AttributeLayout& l : layouts) {
+    absl::StrAppend(&key, "|", glyphs::GlyphAttributeName(l.attribute));
+    if (std::string(stage) == "grid") continue;
+    absl::StrAppend(&key, ":", l.detector.name, ":", l.detector.direction.x(), ",", l.detector.direction.y(), ",",
+                    l.detector.direction.z());
+    for (const glyphs::ControlPoint& p : l.relevance.points()) absl::StrAppend(&key, ":", p.value, "=", p.opacity);
+  }
+  return key;
+}
+
 }  // namespace
 
 grpc::Status ClearFlowServiceImpl::ComputeGlyphs(grpc::ServerContext* context,
@@ -209,20 +224,33 @@ absl::Status ClearFlowServiceImpl::HandleGlyphs(const v1::ComputeGlyphsRequest& 
 
   if (request.clutter()) {
     RETURN_IF_ERROR(Stage(call, "clutter", 0.4, 0.9));
-    // The regular grid of every sample (relevance 1 everywhere), relevance alone, and the layout.
-    glyphs::GlyphLayoutParams grid_params = params;
-    grid_params.threshold = 1;
-    for (glyphs::AttributeLayout& a : grid_params.attributes) {
-      a.relevance = *glyphs::TransferFunction::Make({{0, 1}}, "grid");
-      a.detector = {"velocity_magnitude"};
-    }
-    ASSIGN_OR_RETURN(const glyphs::GlyphLayout all, glyphs::ComputeGlyphLayout(*fields, grid_params));
-    glyphs::GlyphLayoutParams relevant_params = params;
-    relevant_params.threshold = 1;
-    ASSIGN_OR_RETURN(const glyphs::GlyphLayout relevant, glyphs::ComputeGlyphLayout(*fields, relevant_params));
     v1::GlyphClutter* clutter = response.mutable_clutter();
-    ASSIGN_OR_RETURN(*clutter->mutable_grid(), Clutter(all.glyphs, grid, ControlOf(call)));
-    ASSIGN_OR_RETURN(*clutter->mutable_relevance(), Clutter(relevant.glyphs, grid, ControlOf(call)));
+    // The regular grid of every sample (relevance 1 everywhere) and relevance alone do not depend
+    // on tau: measured once per data, sampling and transfer functions (glyph_clutter_cache.h).
+    const std::string grid_key = ClutterKey("grid", request, stride, params.attributes);
+    if (auto cached = glyph_clutter_.Find(grid_key)) {
+      *clutter->mutable_grid() = *cached;
+    } else {
+      glyphs::GlyphLayoutParams grid_params = params;
+      grid_params.threshold = 1;
+      for (glyphs::AttributeLayout& a : grid_params.attributes) {
+        a.relevance = *glyphs::TransferFunction::Make({{0, 1}}, "grid");
+        a.detector = {"velocity_magnitude"};
+      }
+      ASSIGN_OR_RETURN(const glyphs::GlyphLayout all, glyphs::ComputeGlyphLayout(*fields, grid_params));
+      ASSIGN_OR_RETURN(*clutter->mutable_grid(), Clutter(all.glyphs, grid, ControlOf(call)));
+      glyph_clutter_.Put(grid_key, clutter->grid());
+    }
+    const std::string relevance_key = ClutterKey("relevance", request, stride, params.attributes);
+    if (auto cached = glyph_clutter_.Find(relevance_key)) {
+      *clutter->mutable_relevance() = *cached;
+    } else {
+      glyphs::GlyphLayoutParams relevant_params = params;
+      relevant_params.threshold = 1;
+      ASSIGN_OR_RETURN(const glyphs::GlyphLayout relevant, glyphs::ComputeGlyphLayout(*fields, relevant_params));
+      ASSIGN_OR_RETURN(*clutter->mutable_relevance(), Clutter(relevant.glyphs, grid, ControlOf(call)));
+      glyph_clutter_.Put(relevance_key, clutter->relevance());
+    }
     ASSIGN_OR_RETURN(*clutter->mutable_pruned(), Clutter(layout.glyphs, grid, ControlOf(call)));
   }
 

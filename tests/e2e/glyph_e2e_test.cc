@@ -72,6 +72,29 @@ TEST_F(GlyphE2eTest, PresetBoxReportsCountsAndTheClutterOfEachStage) {
     EXPECT_NE(poly->FindPointArray(array), nullptr) << array;
 }
 
+// The grid and relevance stages do not depend on tau (the server keeps their figures): the same
+// for two thresholds, but a new transfer function is measured afresh.
+TEST_F(GlyphE2eTest, ClutterOfTheTauIndependentStagesFollowsTheTransferFunctions) {
+  const std::vector<std::string> base = {"glyphs", "builtin/abc", "--stride", "8"};
+  auto run = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = base;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return CliJson(args);
+  };
+  const json a = run({"--preset", "box", "--threshold", "0.8"});
+  const json b = run({"--preset", "box", "--threshold", "0.95"});
+  EXPECT_EQ(a.at("clutter").at("grid"), b.at("clutter").at("grid"));
+  EXPECT_EQ(a.at("clutter").at("relevance"), b.at("clutter").at("relevance"));
+  EXPECT_LE(a.at("glyphs").get<int64_t>(), b.at("glyphs").get<int64_t>());
+  const json c = run({"--preset", "box", "--threshold", "0.8", "--relevance", "vorticity:q:2=0,3=1"});
+  ASSERT_EQ(c.at("attributes").size(), 3u);  // the preset's three, one function replaced
+  EXPECT_EQ(c.at("attributes")[1].at("relevance"), json::parse("[[2, 0], [3, 1]]"));
+  EXPECT_EQ(c.at("clutter").at("grid"), a.at("clutter").at("grid"));
+  EXPECT_LT(c.at("clutter").at("relevance").at("glyphs").get<int64_t>(),
+            a.at("clutter").at("relevance").at("glyphs").get<int64_t>());
+  EXPECT_EQ(c.at("clutter").at("relevance").at("glyphs").get<int64_t>(), Sum(c.at("attributes"), "relevant"));
+}
+
 TEST_F(GlyphE2eTest, TauOneIsTheRegularGridAndAHigherTauNeverGivesFewerGlyphs) {
   int64_t previous = 0;
   for (const char* tau : {"0.3", "0.7", "0.9", "0.97", "1"}) {

@@ -111,8 +111,11 @@ int RunGlyphs(CliContext& c, const GlyphOptions& o) {
   auto measure = CoherencyFromName(o.coherency);
   if (!measure.ok()) return Fail(measure.status());
   request.set_coherency(*measure);
-  // The attributes shown: those named by --attribute and by --relevance, in that order.
-  for (const std::string& name : o.attributes) {
+  // The attributes shown: those named by --attribute and by --relevance, in that order; with a
+  // preset and no --attribute, all three of the preset (--relevance then replaces one's function).
+  std::vector<std::string> shown = o.attributes;
+  if (!o.preset.empty() && shown.empty() && !o.relevance.empty()) shown = {"velocity", "vorticity", "strain"};
+  for (const std::string& name : shown) {
     auto a = AttributeFromName(name, "--attribute");
     if (!a.ok()) return Fail(a.status());
     bool seen = false;

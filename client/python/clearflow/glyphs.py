@@ -112,6 +112,8 @@ def request(dataset: str, session=None, preset: Optional[str] = None, main_flow=
     if threshold is not None:
         message.threshold = float(threshold)
     layouts = {}
+    if preset is not None and not attributes and relevance:
+        attributes = list(ATTRIBUTES)  # all three of the preset; relevance replaces one's function
     for name in attributes:
         layouts.setdefault(name, message.attributes.add(
             attribute=params.choice(ATTRIBUTES, name, "attributes")))
