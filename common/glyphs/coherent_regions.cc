@@ -28,11 +28,6 @@ std::vector<Offset> OffsetsWithin(const SampleLattice& lattice, double radius) {
   return offsets;
 }
 
-math::Index3 NodeIndex(const SampleLattice& lattice, int64_t node) {
-  return {node % lattice.dims.x(), (node / lattice.dims.x()) % lattice.dims.y(),
-          node / (lattice.dims.x() * lattice.dims.y())};
-}
-
 // Squared distance (in lattice steps) from a node to the nearest node of the tiling lattice of
 // spheres of radius r: spacing 2 r, offset r, so spheres tile the domain and none is centred
 // on its faces.
@@ -73,7 +68,7 @@ RegionTree BuildRegionTree(const SampleLattice& lattice, const RelevantSamples& 
   std::vector<int64_t> sample_at(lattice.NumNodes(), -1);
   for (int64_t s = 0; s < n; ++s) sample_at[samples.nodes[s]] = s;
   std::vector<math::Index3> index(n);
-  for (int64_t s = 0; s < n; ++s) index[s] = NodeIndex(lattice, samples.nodes[s]);
+  for (int64_t s = 0; s < n; ++s) index[s] = lattice.IndexOf(samples.nodes[s]);
   std::vector<math::Vec3> position(n);
   for (int64_t s = 0; s < n; ++s) position[s] = index[s].cast<double>().cwiseProduct(lattice.spacing);
 

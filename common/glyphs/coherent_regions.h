@@ -40,6 +40,9 @@ struct SampleLattice {
   math::Vec3 spacing = math::Vec3::Ones();   // world distance between neighbouring nodes
   int64_t NumNodes() const { return dims.x() * dims.y() * dims.z(); }
   int64_t Node(int64_t i, int64_t j, int64_t k) const { return i + dims.x() * (j + dims.y() * k); }
+  math::Index3 IndexOf(int64_t node) const {
+    return {node % dims.x(), (node / dims.x()) % dims.y(), node / (dims.x() * dims.y())};
+  }
 };
 
 // The relevant samples of one attribute: sample s sits at lattice node nodes[s].

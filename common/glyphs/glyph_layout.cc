@@ -146,10 +146,8 @@ absl::StatusOr<GlyphLayout> ComputeGlyphLayout(const derived::DerivedFields& fie
     std::vector<double> sum_detector(partition.regions.size(), 0.0);
     std::vector<math::Vec3> sum_position(partition.regions.size(), math::Vec3::Zero());
     auto position_of = [&](size_t s) {
-      const int64_t node = relevant.nodes[s];
-      const int64_t i = node % lattice.dims.x(), j = (node / lattice.dims.x()) % lattice.dims.y(),
-                    k = node / (lattice.dims.x() * lattice.dims.y());
-      return grid.Point(i * params.stride, j * params.stride, k * params.stride);
+      const math::Index3 ijk = lattice.IndexOf(relevant.nodes[s]) * int64_t(params.stride);
+      return grid.Point(ijk.x(), ijk.y(), ijk.z());
     };
     for (size_t s = 0; s < partition.region_of.size(); ++s) {
       const int64_t r = partition.region_of[s];

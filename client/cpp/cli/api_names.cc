@@ -73,4 +73,21 @@ std::string ArrayKindName(v1::ArrayKind kind) {
   }
 }
 
+std::string GlyphAttributeName(v1::GlyphAttribute attribute) {
+  switch (attribute) {
+    case v1::GLYPH_ATTRIBUTE_VELOCITY: return "velocity";
+    case v1::GLYPH_ATTRIBUTE_VORTICITY: return "vorticity";
+    case v1::GLYPH_ATTRIBUTE_STRAIN: return "strain";
+    default: return "unspecified";
+  }
+}
+
+std::string CoherencyMeasureName(v1::CoherencyMeasure measure) {
+  switch (measure) {
+    case v1::COHERENCY_MEASURE_MAGNITUDE: return "magnitude";
+    case v1::COHERENCY_MEASURE_ORIENTATION: return "orientation";
+    default: return "both";
+  }
+}
+
 }  // namespace clearflow::cli

@@ -15,5 +15,9 @@ std::string ObjectKindName(v1::ObjectKind kind);
 std::string DatasetFormatName(v1::DatasetFormat format);
 std::string OperationStageName(v1::OperationStage stage);
 std::string ArrayKindName(v1::ArrayKind kind);
+// "velocity", "vorticity", "strain"; "unspecified" for UNSPECIFIED.
+std::string GlyphAttributeName(v1::GlyphAttribute attribute);
+// "magnitude", "orientation", "both" (UNSPECIFIED means both).
+std::string CoherencyMeasureName(v1::CoherencyMeasure measure);
 
 }  // namespace clearflow::cli

@@ -7,6 +7,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "client/cpp/cli/api_names.h"
 #include "client/cpp/cli/cli_context.h"
 
 namespace clearflow::cli {
@@ -31,23 +32,6 @@ absl::StatusOr<v1::GlyphAttribute> AttributeFromName(const std::string& name, co
   if (name == "strain") return v1::GLYPH_ATTRIBUTE_STRAIN;
   return absl::InvalidArgumentError(
       absl::StrCat(flag, " '", name, "': expected velocity, vorticity or strain"));
-}
-
-const char* AttributeName(v1::GlyphAttribute a) {
-  switch (a) {
-    case v1::GLYPH_ATTRIBUTE_VELOCITY: return "velocity";
-    case v1::GLYPH_ATTRIBUTE_VORTICITY: return "vorticity";
-    case v1::GLYPH_ATTRIBUTE_STRAIN: return "strain";
-    default: return "unspecified";
-  }
-}
-
-const char* CoherencyName(v1::CoherencyMeasure m) {
-  switch (m) {
-    case v1::COHERENCY_MEASURE_MAGNITUDE: return "magnitude";
-    case v1::COHERENCY_MEASURE_ORIENTATION: return "orientation";
-    default: return "both";
-  }
 }
 
 absl::StatusOr<v1::CoherencyMeasure> CoherencyFromName(const std::string& name) {
@@ -146,14 +130,14 @@ int RunGlyphs(CliContext& c, const GlyphOptions& o) {
     for (const auto& a : r->attributes()) {
       json tf = json::array();
       for (const auto& p : a.relevance().points()) tf.push_back({p.value(), p.opacity()});
-      attributes.push_back({{"attribute", AttributeName(a.attribute())},
+      attributes.push_back({{"attribute", GlyphAttributeName(a.attribute())},
                             {"samples", a.samples()},
                             {"relevant", a.relevant()},
                             {"glyphs", a.glyphs()},
                             {"covered_samples", a.covered_samples()},
                             {"detector", a.detector()},
                             {"relevance", tf},
-                            {"coherency", CoherencyName(a.coherency())},
+                            {"coherency", CoherencyMeasureName(a.coherency())},
                             {"seconds", a.seconds()}});
     }
     json out{{"glyphs", r->glyphs()},
@@ -172,7 +156,7 @@ int RunGlyphs(CliContext& c, const GlyphOptions& o) {
     std::printf("%llu glyphs (threshold %.3g, stride %u), %.3f s\n", (unsigned long long)r->glyphs(),
                 r->threshold(), r->stride(), r->seconds());
     for (const auto& a : r->attributes())
-      std::printf("  %-9s %llu relevant of %llu samples (%s) -> %llu glyphs\n", AttributeName(a.attribute()),
+      std::printf("  %-9s %llu relevant of %llu samples (%s) -> %llu glyphs\n", GlyphAttributeName(a.attribute()).c_str(),
                   (unsigned long long)a.relevant(), (unsigned long long)a.samples(), a.detector().c_str(),
                   (unsigned long long)a.glyphs());
     if (r->has_clutter()) {
