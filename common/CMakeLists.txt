@@ -39,10 +39,16 @@ clearflow_common_library(visibility PUBLIC_DEPS clearflow::view clearflow::mesh 
                          PRIVATE_DEPS embree OpenMP::OpenMP_CXX)
 # Multi-aspect glyphs (Paper B): relevance transfer functions, coherency, pruning, presets.
 clearflow_common_library(glyphs PUBLIC_DEPS clearflow::derived clearflow::field)
+# Planar reformation of surfaces and families (Paper D): ARAP with a conformal start, distortion,
+# metric tensor, transformed attributes, stacking and per-point statistics. Eigen's SimplicialLDLT
+# for the constant ARAP matrix (factorised once per surface).
+clearflow_common_library(reform PUBLIC_DEPS clearflow::mesh clearflow::math clearflow::status
+                         PRIVATE_DEPS OpenMP::OpenMP_CXX)
 
 # Everything in common/, for the server and tools.
 add_library(clearflow_common INTERFACE)
 target_link_libraries(clearflow_common INTERFACE clearflow::field clearflow::mesh clearflow::io
                       clearflow::derived clearflow::analytic clearflow::integrate
-                      clearflow::surface clearflow::view clearflow::visibility clearflow::glyphs)
+                      clearflow::surface clearflow::view clearflow::visibility clearflow::glyphs
+                      clearflow::reform)
 add_library(clearflow::common ALIAS clearflow_common)
