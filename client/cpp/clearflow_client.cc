@@ -298,6 +298,24 @@ absl::StatusOr<v1::ComputeGlyphsResponse> ClearFlowClient::ComputeGlyphs(
       &v1::ClearFlowService::Stub::ComputeGlyphs, request);
 }
 
+absl::StatusOr<v1::ReformSurfaceResponse> ClearFlowClient::ReformSurface(
+    const v1::ReformSurfaceRequest& request) {
+  return Unary<v1::ReformSurfaceRequest, v1::ReformSurfaceResponse>(
+      &v1::ClearFlowService::Stub::ReformSurface, request);
+}
+
+absl::StatusOr<v1::ReformFamilyResponse> ClearFlowClient::ReformFamily(
+    const v1::ReformFamilyRequest& request) {
+  return Unary<v1::ReformFamilyRequest, v1::ReformFamilyResponse>(
+      &v1::ClearFlowService::Stub::ReformFamily, request);
+}
+
+absl::StatusOr<v1::ComputeFamilyStatisticsResponse> ClearFlowClient::ComputeFamilyStatistics(
+    const v1::ComputeFamilyStatisticsRequest& request) {
+  return Unary<v1::ComputeFamilyStatisticsRequest, v1::ComputeFamilyStatisticsResponse>(
+      &v1::ClearFlowService::Stub::ComputeFamilyStatistics, request);
+}
+
 std::unique_ptr<InteractStream> ClearFlowClient::Interact() {
   auto context = NewContext();
   auto stream = stub_->Interact(context.get());

@@ -96,6 +96,11 @@ class ClearFlowClient {
       const v1::ComputeVisibilityRequest& request);
   // Multi-aspect glyphs (glyphs.proto).
   absl::StatusOr<v1::ComputeGlyphsResponse> ComputeGlyphs(const v1::ComputeGlyphsRequest& request);
+  // Planar reformation (reform.proto).
+  absl::StatusOr<v1::ReformSurfaceResponse> ReformSurface(const v1::ReformSurfaceRequest& request);
+  absl::StatusOr<v1::ReformFamilyResponse> ReformFamily(const v1::ReformFamilyRequest& request);
+  absl::StatusOr<v1::ComputeFamilyStatisticsResponse> ComputeFamilyStatistics(
+      const v1::ComputeFamilyStatisticsRequest& request);
   // Opens the interactive stream (the deadline applies to the whole stream).
   std::unique_ptr<InteractStream> Interact();
   // Uploads .vtp bytes into a session as an object.

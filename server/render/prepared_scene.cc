@@ -37,20 +37,24 @@ struct Bounds {
   bool Valid() const { return lo.x() <= hi.x(); }
 };
 
-// Interleaved pos, normal, scalar; large meshes in cache-friendly order (mesh_order.h).
+// Interleaved pos, normal, scalar, alpha (1 unless `alphas` gives one per vertex); large meshes
+// in cache-friendly order (mesh_order.h).
+constexpr int kMeshFloats = 8;
 MeshDraw UploadMesh(const std::vector<Vec3f>& pos, const std::vector<Vec3f>& nrm, const std::vector<float>& scalars,
-                    const std::vector<std::array<unsigned, 3>>& triangles, const Paint& paint) {
+                    const std::vector<std::array<unsigned, 3>>& triangles, const Paint& paint,
+                    const std::vector<float>& alphas = {}) {
   LocalityOrder order;
   if (triangles.size() >= kReorderMinTriangles) order = OrderForLocality(pos, triangles);
   const bool reordered = !order.old_of_new.empty();
   const std::vector<std::array<unsigned, 3>>* tris = reordered ? &order.triangles : &triangles;
-  std::vector<float> data(pos.size() * 7);
+  std::vector<float> data(pos.size() * kMeshFloats);
   for (size_t i = 0; i < pos.size(); ++i) {
     const size_t j = reordered ? order.old_of_new[i] : i;
-    float* d = &data[i * 7];
+    float* d = &data[i * kMeshFloats];
     d[0] = pos[j].x(); d[1] = pos[j].y(); d[2] = pos[j].z();
     d[3] = nrm[j].x(); d[4] = nrm[j].y(); d[5] = nrm[j].z();
     d[6] = scalars.empty() ? 0.0f : scalars[j];
+    d[7] = alphas.empty() ? 1.0f : alphas[j];
   }
   Bounds box;
   for (const Vec3f& p : pos) box.Add(p);
@@ -64,10 +68,10 @@ MeshDraw UploadMesh(const std::vector<Vec3f>& pos, const std::vector<Vec3f>& nrm
   glCreateBuffers(1, &m.ibo);
   glNamedBufferStorage(m.vbo, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), 0);
   glNamedBufferStorage(m.ibo, static_cast<GLsizeiptr>(tris->size() * sizeof((*tris)[0])), tris->data(), 0);
-  glVertexArrayVertexBuffer(m.vao, 0, m.vbo, 0, 7 * sizeof(float));
+  glVertexArrayVertexBuffer(m.vao, 0, m.vbo, 0, kMeshFloats * sizeof(float));
   glVertexArrayElementBuffer(m.vao, m.ibo);
-  const GLuint offsets[3] = {0, 3, 6}, sizes[3] = {3, 3, 1};
-  for (GLuint a = 0; a < 3; ++a) {
+  const GLuint offsets[4] = {0, 3, 6, 7}, sizes[4] = {3, 3, 1, 1};
+  for (GLuint a = 0; a < 4; ++a) {
     glEnableVertexArrayAttrib(m.vao, a);
     glVertexArrayAttribFormat(m.vao, a, static_cast<GLint>(sizes[a]), GL_FLOAT, GL_FALSE, offsets[a] * sizeof(float));
     glVertexArrayAttribBinding(m.vao, a, 0);
@@ -75,7 +79,8 @@ MeshDraw UploadMesh(const std::vector<Vec3f>& pos, const std::vector<Vec3f>& nrm
   m.index_count = static_cast<GLsizei>(tris->size() * 3);
   if (tris->size() >= kSubpixelCullMinTriangles) {
     m.cull_positions.resize(pos.size());
-    for (size_t i = 0; i < pos.size(); ++i) m.cull_positions[i] = Vec3f(data[i * 7], data[i * 7 + 1], data[i * 7 + 2]);
+    for (size_t i = 0; i < pos.size(); ++i)
+      m.cull_positions[i] = Vec3f(data[i * kMeshFloats], data[i * kMeshFloats + 1], data[i * kMeshFloats + 2]);
     m.cull_triangles = *tris;
     glCreateBuffers(1, &m.cull_ibo);
     glNamedBufferStorage(m.cull_ibo, static_cast<GLsizeiptr>(tris->size() * sizeof((*tris)[0])), nullptr,
@@ -113,6 +118,16 @@ absl::Status AddMesh(size_t index, const TriangleMesh& mesh, PreparedSceneImpl& 
                                                       scalars.size(), mesh.positions.size()));
   }
   RETURN_IF_ERROR(CheckRange(label, mesh.coloring.range_min, mesh.coloring.range_max));
+  if (!mesh.alphas.empty() && mesh.alphas.size() != mesh.positions.size()) {
+    return absl::InvalidArgumentError(absl::StrFormat("%s: %d alphas for %d vertices (must be 0 or equal)", label,
+                                                      mesh.alphas.size(), mesh.positions.size()));
+  }
+  for (size_t i = 0; i < mesh.alphas.size(); ++i) {
+    if (!(mesh.alphas[i] >= 0.0f && mesh.alphas[i] <= 1.0f)) {
+      return absl::InvalidArgumentError(absl::StrFormat("%s: vertex %d alpha %g is not in [0, 1]", label, i,
+                                                        double(mesh.alphas[i])));
+    }
+  }
   for (size_t i = 0; i < mesh.positions.size(); ++i) {
     if (!Finite(mesh.positions[i])) {
       return absl::InvalidArgumentError(absl::StrFormat("%s: vertex %d position is not finite (NaN or Inf)", label, i));
@@ -141,8 +156,10 @@ absl::Status AddMesh(size_t index, const TriangleMesh& mesh, PreparedSceneImpl& 
     computed = SmoothNormals(mesh.positions, mesh.triangles);
     normals = &computed;
   }
-  out.meshes.push_back(UploadMesh(mesh.positions, *normals, scalars, mesh.triangles,
-                                  MakePaint(mesh.coloring, !scalars.empty(), mesh.opacity)));
+  Paint paint = MakePaint(mesh.coloring, !scalars.empty(), mesh.opacity);
+  paint.vertex_alpha = std::any_of(mesh.alphas.begin(), mesh.alphas.end(), [](float a) { return a < 0.999f; });
+  out.meshes.push_back(UploadMesh(mesh.positions, *normals, scalars, mesh.triangles, paint,
+                                  paint.vertex_alpha ? mesh.alphas : std::vector<float>{}));
   triangles += mesh.triangles.size();
   return absl::OkStatus();
 }

@@ -26,7 +26,8 @@ struct Paint {
   Rgba color = Rgba(0.8f, 0.8f, 0.8f, 1);
   float lo = 0, hi = 1;
   float opacity = 1;
-  bool Transparent() const { return opacity * color[3] < 0.999f; }
+  bool vertex_alpha = false;  // per-vertex opacities below 1 (TriangleMesh::alphas)
+  bool Transparent() const { return vertex_alpha || opacity * color[3] < 0.999f; }
 };
 
 // Where an object lies and how large its triangles are, for the per-frame shading-rate choice

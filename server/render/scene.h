@@ -37,6 +37,10 @@ struct TriangleMesh {
   std::vector<std::array<unsigned, 3>> triangles;
   Coloring coloring;
   float opacity = 1.0f;
+  // Empty, or one opacity in [0, 1] per vertex (multiplies `opacity`; interpolated across each
+  // triangle): focus+context by a transfer function of an attribute (thesis Fig. 4.10). Any
+  // value below 1 sends the mesh through the order-independent transparency pass.
+  std::vector<float> alphas;
 };
 
 enum class LineStyle {

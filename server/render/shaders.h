@@ -101,8 +101,10 @@ inline constexpr const char* kMeshVertex = R"(
 layout(location = 0) in vec3 a_pos;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in float a_scalar;
+layout(location = 3) in float a_alpha;  // per-vertex opacity (1 for most meshes)
 uniform mat4 u_view;
 uniform mat4 u_proj;
+out float v_alpha;
 #if VERTEX_LIT
 out vec3 v_rgb;
 #else
@@ -111,6 +113,7 @@ out float v_scalar;
 #endif
 void main() {
   vec4 p = u_view * vec4(a_pos, 1.0);
+  v_alpha = a_alpha;
 #if VERTEX_LIT
   v_rgb = Shade(BaseColor(a_scalar), mat3(u_view) * a_normal, ViewDir(p.xyz));
 #else
@@ -122,6 +125,7 @@ void main() {
 )";
 
 inline constexpr const char* kMeshFragment = R"(
+in float v_alpha;
 #if VERTEX_LIT
 in vec3 v_rgb;
 #else
@@ -131,9 +135,9 @@ in float v_scalar;
 uniform float u_opacity;
 void main() {
 #if VERTEX_LIT
-  Emit(v_rgb, u_opacity * u_color.a);
+  Emit(v_rgb, u_opacity * u_color.a * v_alpha);
 #else
-  Emit(Shade(BaseColor(v_scalar), v_normal, FragViewDir()), u_opacity * u_color.a);
+  Emit(Shade(BaseColor(v_scalar), v_normal, FragViewDir()), u_opacity * u_color.a * v_alpha);
 #endif
 }
 )";

@@ -96,6 +96,14 @@ class ClearFlowServiceImpl final
   // glyph_handler.cc: multi-aspect glyphs (common/glyphs).
   grpc::Status ComputeGlyphs(grpc::ServerContext* context, const v1::ComputeGlyphsRequest* request,
                              v1::ComputeGlyphsResponse* response) override;
+  // reform_handler.cc: planar reformation of surfaces and families (common/reform).
+  grpc::Status ReformSurface(grpc::ServerContext* context, const v1::ReformSurfaceRequest* request,
+                             v1::ReformSurfaceResponse* response) override;
+  grpc::Status ReformFamily(grpc::ServerContext* context, const v1::ReformFamilyRequest* request,
+                            v1::ReformFamilyResponse* response) override;
+  grpc::Status ComputeFamilyStatistics(grpc::ServerContext* context,
+                                       const v1::ComputeFamilyStatisticsRequest* request,
+                                       v1::ComputeFamilyStatisticsResponse* response) override;
   // operation_handlers.cc. Served on gRPC's threads, not the pool: a watcher must not wait
   // behind the job it watches.
   grpc::Status WatchOperation(grpc::ServerContext* context,

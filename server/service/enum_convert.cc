@@ -41,6 +41,10 @@ v1::ObjectKind ObjectKindFromName(std::string_view kind) {
       {"time_surface", v1::OBJECT_KIND_TIME_SURFACE},
       {"imported", v1::OBJECT_KIND_IMPORTED},
       {"glyphs", v1::OBJECT_KIND_GLYPHS},
+      {"reformed_surface", v1::OBJECT_KIND_REFORMED_SURFACE},
+      {"tensor_lines", v1::OBJECT_KIND_TENSOR_LINES},
+      {"stack", v1::OBJECT_KIND_STACK},
+      {"statistics", v1::OBJECT_KIND_STATISTICS},
   };
   return Lookup(kKinds, kind, v1::OBJECT_KIND_UNSPECIFIED);
 }

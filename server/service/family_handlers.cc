@@ -17,6 +17,8 @@
 #include "common/surface/mesh_quality.h"
 #include "common/surface/stream_surface.h"
 #include "common/surface/time_surface.h"
+#include "common/surface/timed_attributes.h"
+#include "common/derived/attributes.h"
 #include "server/service/clearflow_service.h"
 #include "server/service/proto_convert.h"
 
@@ -74,6 +76,42 @@ absl::StatusOr<surface::FamilyRefinement> Refinement(double max_edge_length) {
   return refinement;
 }
 
+// Derived attributes of a time-dependent dataset on every step from the one at or before t0 to
+// the one at or after t1, for sampling at any time in [t0, t1]; `keep` holds the arrays (and
+// their steps) alive. Errors name "attributes[i]".
+struct TimedAttributes {
+  std::vector<surface::TimedAttribute> attributes;
+  std::vector<std::shared_ptr<const void>> keep;
+};
+absl::StatusOr<TimedAttributes> ResolveTimedAttributes(
+    const google::protobuf::RepeatedPtrField<std::string>& names, DatasetRegistry& registry,
+    const std::string& dataset, const field::TimeSeries& series, double t0, double t1) {
+  TimedAttributes out;
+  if (names.empty()) return out;
+  ASSIGN_OR_RETURN(const field::TimeSeries::Bracket first, series.Locate(t0));
+  ASSIGN_OR_RETURN(const field::TimeSeries::Bracket last, series.Locate(t1));
+  for (int i = 0; i < names.size(); ++i) {
+    const std::string field = absl::StrCat("attributes[", i, "]");
+    auto attribute = derived::AttributeFromName(std::string_view(names[i]));
+    if (!attribute.ok())
+      return status::InvalidField(field, std::string(attribute.status().message()),
+                                  absl::StrCat(field, ": ", attribute.status().message()));
+    surface::TimedAttribute timed{names[i], {}, {}, {}};
+    for (size_t step = first.lower; step <= last.upper; ++step) {
+      ASSIGN_OR_RETURN(auto fields, registry.Derived(dataset, step));
+      ASSIGN_OR_RETURN(auto array, registry.Attribute(fields, *attribute));
+      timed.times.push_back(series.IsSteady() ? 0.0 : series.Time(step));
+      timed.steps.push_back(fields->snapshot().get());
+      timed.arrays.push_back(array.get());
+      out.keep.push_back(fields);
+      out.keep.push_back(array);
+    }
+    RETURN_IF_ERROR(surface::CheckTimedAttribute(timed));
+    out.attributes.push_back(std::move(timed));
+  }
+  return out;
+}
+
 // Serializes (unless only stored) and stores (when a session is named) every member.
 template <typename Request>
 absl::Status EmitFamily(SessionStore& sessions, const Request& request, const char* kind,
@@ -101,13 +139,16 @@ absl::Status EmitFamily(SessionStore& sessions, const Request& request, const ch
             "the members one by one"));
     }
   }
-  if (!request.session().empty())
+  if (!request.session().empty()) {
+    ASSIGN_OR_RETURN(std::string family, sessions.NewFamily(request.session()));
     for (size_t k = 0; k < meshes.size(); ++k) {
-      ASSIGN_OR_RETURN(std::string object, sessions.AddObject(request.session(), kind,
-                                                              request.dataset(),
-                                                              std::move(meshes[k])));
+      ASSIGN_OR_RETURN(std::string object,
+                       sessions.AddObject(request.session(), kind, request.dataset(),
+                                          std::move(meshes[k]), family));
       response.mutable_members(int(k))->set_object(object);
     }
+    response.set_family(family);
+  }
   return absl::OkStatus();
 }
 
@@ -163,8 +204,21 @@ absl::Status ClearFlowServiceImpl::HandlePathSurface(const v1::ComputePathSurfac
                    integrate::UnsteadyVelocitySource::Make(
                        *series, forward ? params.seed_time : range.start,
                        forward ? range.end : params.seed_time));
+  ASSIGN_OR_RETURN(TimedAttributes attributes,
+                   ResolveTimedAttributes(request.attributes(), registry_, request.dataset(),
+                                          *series, forward ? params.seed_time : range.start,
+                                          forward ? range.end : params.seed_time));
   ASSIGN_OR_RETURN(surface::IntegralSurface result,
                    surface::PathSurface(source, line.curve, params, {}, control));
+  if (const mesh::DataArray* time = result.mesh.FindPointArray("time");
+      time != nullptr && !attributes.attributes.empty()) {
+    // `time` is each particle's integration time from the seed line; the field's time is
+    // seed_time plus (or, backward, minus) it.
+    std::vector<double> times(time->values.size());
+    for (size_t v = 0; v < times.size(); ++v)
+      times[v] = params.seed_time + (forward ? 1.0 : -1.0) * double(time->values[v]);
+    surface::SampleTimedAttributes(attributes.attributes, times, &result.mesh);
+  }
   const surface::MeshQuality quality =
       surface::ComputeQuality(result.mesh, params.max_edge_length);
   if (request.session().empty() || !request.omit_geometry())
@@ -273,8 +327,14 @@ absl::Status ClearFlowServiceImpl::HandleStreakSurfaces(
   ASSIGN_OR_RETURN(auto source, integrate::UnsteadyVelocitySource::Make(
                                     *series, params.release_times.front(),
                                     params.output_times.back()));
+  ASSIGN_OR_RETURN(TimedAttributes attributes,
+                   ResolveTimedAttributes(request.attributes(), registry_, request.dataset(),
+                                          *series, params.release_times.front(),
+                                          params.output_times.back()));
   ASSIGN_OR_RETURN(std::vector<mesh::PolyData> meshes,
                    surface::StreakSurfaces(source, line.curve, params, control));
+  for (size_t k = 0; k < meshes.size(); ++k)
+    surface::SampleTimedAttributes(attributes.attributes, params.output_times[k], &meshes[k]);
   std::vector<MemberCounts> counts;
   for (const mesh::PolyData& m : meshes) counts.push_back(SurfaceCounts(m));
   RETURN_IF_ERROR(EmitFamily(sessions_, request, "streak_surface", std::move(meshes),
@@ -301,8 +361,13 @@ absl::Status ClearFlowServiceImpl::HandleTimeSurfaces(const v1::ComputeTimeSurfa
   RETURN_IF_ERROR(CheckOutputsAfter(params.output_times, params.seed_time, "seed_time"));
   ASSIGN_OR_RETURN(auto source, integrate::UnsteadyVelocitySource::Make(
                                     *series, params.seed_time, params.output_times.back()));
+  ASSIGN_OR_RETURN(TimedAttributes attributes,
+                   ResolveTimedAttributes(request.attributes(), registry_, request.dataset(),
+                                          *series, params.seed_time, params.output_times.back()));
   ASSIGN_OR_RETURN(std::vector<mesh::PolyData> meshes,
                    surface::TimeSurfaces(source, patch, params, control));
+  for (size_t k = 0; k < meshes.size(); ++k)
+    surface::SampleTimedAttributes(attributes.attributes, params.output_times[k], &meshes[k]);
   std::vector<MemberCounts> counts;
   for (const mesh::PolyData& m : meshes) counts.push_back(SurfaceCounts(m));
   RETURN_IF_ERROR(EmitFamily(sessions_, request, "time_surface", std::move(meshes),

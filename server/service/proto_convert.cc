@@ -320,6 +320,7 @@ void ToProto(const SessionObject& object, v1::ObjectInfo& out) {
   out.set_triangles(object.geometry.triangles.size());
   for (const auto& a : object.geometry.point_data) out.add_point_arrays(a.name);
   out.set_bytes(object.bytes);
+  out.set_family(object.family);
 }
 
 }  // namespace clearflow::server

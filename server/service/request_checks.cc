@@ -66,6 +66,24 @@ absl::Status CheckRenderItem(const v1::RenderItem& item, int i) {
       return status::InvalidField(absl::StrCat("items[", i, "].range[", r, "]"),
                                   absl::StrCat("must be finite and within +-", kMaxAbsCoordinate,
                                                ", got ", item.range(r)));
+  // Per-vertex opacity: control points (value, opacity) with increasing values.
+  if (item.opacity_points_size() % 2 != 0 || (!item.opacity_by().empty() && item.opacity_points_size() < 2))
+    return status::InvalidField(
+        absl::StrCat("items[", i, "].opacity_points"),
+        absl::StrCat("must hold value, opacity pairs (at least one with opacity_by), got ",
+                     item.opacity_points_size(), " numbers"));
+  if (item.opacity_by().empty() && item.opacity_points_size() > 0)
+    return status::InvalidField(absl::StrCat("items[", i, "].opacity_by"),
+                                "must name a point array when opacity_points are given");
+  for (int k = 0; k + 1 < item.opacity_points_size(); k += 2) {
+    const double value = item.opacity_points(k), alpha = item.opacity_points(k + 1);
+    if (!(std::abs(value) <= kMaxAbsCoordinate) || !(alpha >= 0 && alpha <= 1) ||
+        (k > 0 && !(value > item.opacity_points(k - 2))))
+      return status::InvalidField(
+          absl::StrCat("items[", i, "].opacity_points[", k, "]"),
+          absl::StrCat("control point (", value, ", ", alpha,
+                       ") must have a finite value above the previous one and an opacity in [0, 1]"));
+  }
   const v1::LineStyle style = item.line_style();
   if (style != v1::LINE_STYLE_UNSPECIFIED && style != v1::LINE_STYLE_TUBE &&
       style != v1::LINE_STYLE_LINE && style != v1::LINE_STYLE_RIBBON)

@@ -2,7 +2,9 @@
 // only the message are request_checks.h's, so the fuzz targets run them too.
 #include "server/service/scene_builder.h"
 
+#include <algorithm>
 #include <cmath>
+#include <string_view>
 
 #include "absl/strings/str_cat.h"
 #include "common/math/curve_frames.h"
@@ -16,20 +18,27 @@
 namespace clearflow::server {
 namespace {
 
-// One scalar per point: the component for scalars, the magnitude otherwise.
+// One scalar per point: the component for scalars, the magnitude otherwise; "NAME_magnitude"
+// also names the magnitude of a vector array NAME. Errors name items[item].`field`.
 absl::StatusOr<std::vector<float>> PointScalars(const SessionObject& object,
-                                                const std::string& array_name, int item) {
+                                                const std::string& array_name, int item,
+                                                const char* field = "color_by") {
   const mesh::DataArray* array = object.geometry.FindPointArray(array_name);
+  constexpr std::string_view kMagnitude = "_magnitude";
+  if (!array && array_name.size() > kMagnitude.size() &&
+      std::string_view(array_name).substr(array_name.size() - kMagnitude.size()) == kMagnitude)
+    array = object.geometry.FindPointArray(
+        std::string_view(array_name).substr(0, array_name.size() - kMagnitude.size()));
   if (!array) {
     std::string known;
     for (const auto& a : object.geometry.point_data)
       absl::StrAppend(&known, known.empty() ? "" : ", ", a.name);
     return status::InvalidField(
-        absl::StrCat("items[", item, "].color_by"),
+        absl::StrCat("items[", item, "].", field),
         absl::StrCat("names no point array of object '", object.name, "' ('", array_name,
                      "'); it has: ", known),
-        absl::StrCat("items[", item, "].color_by: object '", object.name, "' has no point array '",
-                     array_name, "'; it has: ", known));
+        absl::StrCat("items[", item, "].", field, ": object '", object.name,
+                     "' has no point array '", array_name, "'; it has: ", known));
   }
   std::vector<float> out(size_t(object.geometry.NumPoints()));
   const int nc = array->components;
@@ -44,6 +53,31 @@ absl::StatusOr<std::vector<float>> PointScalars(const SessionObject& object,
     }
   }
   return out;
+}
+
+// Per-vertex opacity: the item's piecewise-linear transfer function (checked by
+// CheckRenderItem) of its opacity_by array, clamped at the end points; NaN values are hidden.
+absl::StatusOr<std::vector<float>> PointAlphas(const SessionObject& object,
+                                               const v1::RenderItem& item, int i, double opacity) {
+  ASSIGN_OR_RETURN(std::vector<float> values, PointScalars(object, item.opacity_by(), i, "opacity_by"));
+  const int n = item.opacity_points_size() / 2;
+  const auto value = [&](int k) { return item.opacity_points(2 * k); };
+  const auto alpha = [&](int k) { return item.opacity_points(2 * k + 1); };
+  for (float& v : values) {
+    double a = 0;
+    if (!std::isfinite(v)) a = 0;
+    else if (v <= value(0)) a = alpha(0);
+    else if (v >= value(n - 1)) a = alpha(n - 1);
+    else
+      for (int k = 1; k < n; ++k)
+        if (v <= value(k)) {
+          const double w = (v - value(k - 1)) / (value(k) - value(k - 1));
+          a = (1 - w) * alpha(k - 1) + w * alpha(k);
+          break;
+        }
+    v = float(std::clamp(a * opacity, 0.0, 1.0));
+  }
+  return values;
 }
 
 // A 3-component point array of `g` named `name`, or null.
@@ -114,6 +148,10 @@ absl::StatusOr<render::Scene> BuildScene(SessionStore& sessions, const std::stri
       }
       coloring.range_min = smin;
       coloring.range_max = smax;
+      // Vertices with no value (sampled outside the grid, a dead particle) take the low end
+      // rather than failing the picture.
+      for (float& v : scalars)
+        if (!std::isfinite(v)) v = smin;
       if (item.legend()) scene.legends.push_back({item.color_by(), map, false, smin, smax});
     }
     const auto& g = object.geometry;
@@ -137,6 +175,9 @@ absl::StatusOr<render::Scene> BuildScene(SessionStore& sessions, const std::stri
       coloring.scalars = scalars;
       mesh.coloring = coloring;
       mesh.opacity = float(opacity);
+      if (!item.opacity_by().empty()) {
+        ASSIGN_OR_RETURN(mesh.alphas, PointAlphas(object, item, i, 1.0));
+      }
       scene.meshes.push_back(std::move(mesh));
     }
     if (g.NumLines() > 0) {

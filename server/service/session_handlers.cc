@@ -74,17 +74,17 @@ grpc::Status ClearFlowServiceImpl::ListObjects(grpc::ServerContext* context,
         ASSIGN_OR_RETURN(const int page_size, PageSize(request->page_size()));
         const std::string list = absl::StrCat("objects:", request->session());
         ASSIGN_OR_RETURN(const std::string after, DecodePageToken(request->page_token(), list));
-        uint64_t last = 0;  // the ordinal of the previous page's last object
+        uint64_t last = 0;  // the sequence number of the previous page's last object
         if (!after.empty() && !absl::SimpleAtoi(after, &last))
           return status::InvalidField("page_token", "is not a next_page_token of this session");
         ASSIGN_OR_RETURN(auto objects, sessions_.ListObjects(request->session()));
-        // Ordinals, not positions: objects deleted between pages shift nothing.
+        // Sequence numbers, not positions: objects deleted between pages shift nothing.
         auto it = std::upper_bound(objects.begin(), objects.end(), last,
-                                   [](uint64_t n, const auto& o) { return n < o->ordinal; });
+                                   [](uint64_t n, const auto& o) { return n < o->sequence; });
         for (int n = 0; it != objects.end() && n < page_size; ++it, ++n)
           ToProto(**it, *response->add_objects());
         if (it != objects.end())  // the page is full (page_size >= 1), so it - 1 is on it
-          response->set_next_page_token(EncodePageToken(list, absl::StrCat((*(it - 1))->ordinal)));
+          response->set_next_page_token(EncodePageToken(list, absl::StrCat((*(it - 1))->sequence)));
         return absl::OkStatus();
       });
 }

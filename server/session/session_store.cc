@@ -87,9 +87,26 @@ absl::StatusOr<SessionInfo> SessionStore::Get(absl::string_view session) {
   return InfoOf(**s);
 }
 
+absl::Status SessionStore::CheckBudgetsLocked(const Session& s, size_t bytes,
+                                              size_t replacing) const {
+  if (s.bytes - replacing + bytes > options_.per_session_bytes)
+    return status::QuotaExceeded(
+        "--session-mb",
+        absl::StrCat("object of ", bytes, " bytes does not fit the session budget of ",
+                     options_.per_session_bytes, " bytes (--session-mb; ", s.bytes,
+                     " in use); delete objects first"));
+  if (total_bytes_ - replacing + bytes > options_.total_bytes)
+    return status::QuotaExceeded(
+        "--sessions-mb",
+        absl::StrCat("object of ", bytes,
+                     " bytes does not fit the budget of all sessions together of ",
+                     options_.total_bytes, " bytes (--sessions-mb; ", total_bytes_, " in use)"));
+  return absl::OkStatus();
+}
+
 absl::StatusOr<std::string> SessionStore::AddObject(absl::string_view session, std::string kind,
                                                     std::string dataset,
-                                                    mesh::PolyData geometry) {
+                                                    mesh::PolyData geometry, std::string family) {
   const size_t bytes = PolyDataBytes(geometry);
   std::lock_guard<std::mutex> lock(mutex_);
   auto found = FindLocked(session);
@@ -99,23 +116,14 @@ absl::StatusOr<std::string> SessionStore::AddObject(absl::string_view session, s
     return status::QuotaExceeded("objects per session",
                                  absl::StrCat("session holds the maximum of ",
                                               options_.max_objects_per_session, " objects"));
-  if (s.bytes + bytes > options_.per_session_bytes)
-    return status::QuotaExceeded(
-        "--session-mb",
-        absl::StrCat("object of ", bytes, " bytes does not fit the session budget of ",
-                     options_.per_session_bytes, " bytes (--session-mb; ", s.bytes,
-                     " in use); delete objects first"));
-  if (total_bytes_ + bytes > options_.total_bytes)
-    return status::QuotaExceeded(
-        "--sessions-mb",
-        absl::StrCat("object of ", bytes,
-                     " bytes does not fit the budget of all sessions together of ",
-                     options_.total_bytes, " bytes (--sessions-mb; ", total_bytes_, " in use)"));
+  if (absl::Status b = CheckBudgetsLocked(s, bytes, 0); !b.ok()) return b;
   auto object = std::make_shared<SessionObject>();
   object->ordinal = s.next_object++;
+  object->sequence = s.next_sequence++;
   object->name = absl::StrCat(s.name, kObjectsInfix, object->ordinal);
   object->kind = std::move(kind);
   object->dataset = std::move(dataset);
+  object->family = std::move(family);
   object->geometry = std::move(geometry);
   object->bytes = bytes;
   s.bytes += bytes;
@@ -123,6 +131,46 @@ absl::StatusOr<std::string> SessionStore::AddObject(absl::string_view session, s
   std::string name = object->name;
   s.objects.emplace(name, std::move(object));
   return name;
+}
+
+absl::StatusOr<std::string> SessionStore::AddDerivedObject(absl::string_view parent,
+                                                           absl::string_view suffix,
+                                                           std::string kind, std::string dataset,
+                                                           mesh::PolyData geometry,
+                                                           std::string family) {
+  const size_t bytes = PolyDataBytes(geometry);
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto found = FindObjectLocked(parent);
+  if (!found.ok()) return found.status();
+  Session& s = *found->first;
+  const std::string name = absl::StrCat(parent, "/", suffix);
+  auto existing = s.objects.find(name);
+  const size_t replacing = existing == s.objects.end() ? 0 : existing->second->bytes;
+  if (existing == s.objects.end() && s.objects.size() >= options_.max_objects_per_session)
+    return status::QuotaExceeded("objects per session",
+                                 absl::StrCat("session holds the maximum of ",
+                                              options_.max_objects_per_session, " objects"));
+  if (absl::Status b = CheckBudgetsLocked(s, bytes, replacing); !b.ok()) return b;
+  auto object = std::make_shared<SessionObject>();
+  object->ordinal = found->second->second->ordinal;
+  object->sequence = s.next_sequence++;
+  object->name = name;
+  object->kind = std::move(kind);
+  object->dataset = std::move(dataset);
+  object->family = std::move(family);
+  object->geometry = std::move(geometry);
+  object->bytes = bytes;
+  s.bytes += bytes - replacing;
+  total_bytes_ += bytes - replacing;
+  s.objects[name] = std::move(object);
+  return name;
+}
+
+absl::StatusOr<std::string> SessionStore::NewFamily(absl::string_view session) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto found = FindLocked(session);
+  if (!found.ok()) return found.status();
+  return absl::StrCat((*found)->name, "/families/", (*found)->next_family++);
 }
 
 absl::StatusOr<std::pair<SessionStore::Session*, SessionStore::ObjectMap::iterator>>
@@ -157,9 +205,9 @@ absl::StatusOr<std::vector<std::shared_ptr<const SessionObject>>> SessionStore::
   std::vector<std::shared_ptr<const SessionObject>> out;
   for (const auto& [name, object] : (*s)->objects) out.push_back(object);
   // The map orders names as strings ("objects/10" before "objects/2"); clients page in the
-  // order the objects were made.
+  // order the objects were made (a derived object after the objects made before it).
   std::sort(out.begin(), out.end(),
-            [](const auto& a, const auto& b) { return a->ordinal < b->ordinal; });
+            [](const auto& a, const auto& b) { return a->sequence < b->sequence; });
   return out;
 }
 

@@ -20,8 +20,12 @@
 namespace clearflow::server {
 
 struct SessionObject {
-  std::string name;      // sessions/{session}/objects/{ordinal}
-  uint64_t ordinal = 0;  // 1, 2, ... in the order the session's objects were made
+  // sessions/{session}/objects/{ordinal}, or a derived object's
+  // sessions/{session}/objects/{ordinal}/{suffix} (a reformed surface: .../objects/3/reformed)
+  std::string name;
+  uint64_t ordinal = 0;   // 1, 2, ... for objects; a derived object has its parent's
+  uint64_t sequence = 0;  // 1, 2, ... in the order the session's objects were made (derived too)
+  std::string family;     // sessions/{session}/families/{n} when made as one of a family
   std::string kind;     // "streamlines", "stream_surface", ...
   std::string dataset;  // what it was computed from
   mesh::PolyData geometry;
@@ -57,7 +61,17 @@ class SessionStore {
   // Stores geometry in the session; returns its object name. ResourceExhausted naming the
   // budget when it does not fit.
   absl::StatusOr<std::string> AddObject(absl::string_view session, std::string kind,
-                                        std::string dataset, mesh::PolyData geometry);
+                                        std::string dataset, mesh::PolyData geometry,
+                                        std::string family = "");
+  // Stores a result derived from the object `parent` as "{parent}/{suffix}", replacing an
+  // earlier result of that name (reforming a surface again updates its reformed copy): derived
+  // results do not take ordinals, so the objects a user computes keep their numbers.
+  // NotFound when the parent does not exist; budgets as AddObject.
+  absl::StatusOr<std::string> AddDerivedObject(absl::string_view parent, absl::string_view suffix,
+                                               std::string kind, std::string dataset,
+                                               mesh::PolyData geometry, std::string family = "");
+  // A new family name of the session ("sessions/{id}/families/{n}"), for members made together.
+  absl::StatusOr<std::string> NewFamily(absl::string_view session);
   absl::StatusOr<std::shared_ptr<const SessionObject>> GetObject(absl::string_view object);
   // The session's objects in the order they were made.
   absl::StatusOr<std::vector<std::shared_ptr<const SessionObject>>> ListObjects(
@@ -77,7 +91,11 @@ class SessionStore {
     ObjectMap objects;
     size_t bytes = 0;
     uint64_t next_object = 1;
+    uint64_t next_sequence = 1;
+    uint64_t next_family = 1;
   };
+  // Budget checks for `bytes` more (less `replacing` bytes freed) in session s.
+  absl::Status CheckBudgetsLocked(const Session& s, size_t bytes, size_t replacing) const;
   // The live session named `session` (touching its idle timer), or NotFound.
   absl::StatusOr<Session*> FindLocked(absl::string_view session);
   // The session and map entry of an object name; InvalidArgument for a malformed name.

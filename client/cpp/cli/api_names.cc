@@ -29,6 +29,10 @@ std::string ObjectKindName(v1::ObjectKind kind) {
     case v1::OBJECT_KIND_TIME_SURFACE: return "time_surface";
     case v1::OBJECT_KIND_IMPORTED: return "imported";
     case v1::OBJECT_KIND_GLYPHS: return "glyphs";
+    case v1::OBJECT_KIND_REFORMED_SURFACE: return "reformed_surface";
+    case v1::OBJECT_KIND_TENSOR_LINES: return "tensor_lines";
+    case v1::OBJECT_KIND_STACK: return "stack";
+    case v1::OBJECT_KIND_STATISTICS: return "statistics";
     default: return "unknown";
   }
 }

@@ -83,6 +83,7 @@ void AddFamilyVerbs(CLI::App& app, CliContext& context, std::vector<Verb>& verbs
 // visibility_verbs.cc: visibility; and the picture `render --depth-complexity` writes.
 void AddVisibilityVerbs(CLI::App& app, CliContext& context, std::vector<Verb>& verbs);
 void AddGlyphVerbs(CLI::App& app, CliContext& context, std::vector<Verb>& verbs);
+void AddReformVerbs(CLI::App& app, CliContext& context, std::vector<Verb>& verbs);
 int RunDepthComplexityRender(CliContext& context, const std::string& session,
                              const std::vector<std::string>& objects, const v1::Camera& camera,
                              uint32_t width, uint32_t height, const std::string& out);

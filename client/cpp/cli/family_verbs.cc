@@ -106,7 +106,8 @@ int PrintFamily(CliContext& c, const std::string& dataset, const char* kind,
                       {"kind", kind},
                       {"members", members},
                       {"compute_seconds", r.compute_seconds()},
-                      {"pvd", pvd}}
+                      {"pvd", pvd},
+                      {"family", r.family()}}
                      .dump(2)
               << std::endl;
     return 0;
@@ -134,6 +135,14 @@ struct FamilyOptions {
   uint32_t res_p = 0, res_q = 0;
   double max_edge = 0;  // surface families: refinement edge length, 0 = none
 };
+
+// --attribute for the time-dependent surfaces: sampled at each vertex's time.
+void AddTimedAttributes(CLI::App* command, IntegrationOptions& o) {
+  command->add_option("--attribute", o.attributes,
+                      "derived attribute sampled at every vertex at its time, blended between "
+                      "the two dataset steps around it (repeatable: vorticity, q, strain_rate, "
+                      "...)");
+}
 
 void AddMaxEdge(CLI::App* command, FamilyOptions& f) {
   command->add_option("--max-edge", f.max_edge,
@@ -190,6 +199,7 @@ int RunPathSurface(CliContext& c, const std::string& dataset, const FamilyOption
         SetSeedTime(f, request);
         RETURN_IF_ERROR(FillSeedLine(f, request));
         SetFrontExtent(f.front, f.length, request);
+        for (const std::string& a : o.attributes) request.add_attributes(a);
         return absl::OkStatus();
       });
       !s.ok())
@@ -236,6 +246,7 @@ int RunStreakSurface(CliContext& c, const std::string& dataset, const FamilyOpti
   if (absl::Status s = PrepareRequest(dataset, o, request, [&] {
         RETURN_IF_ERROR(FillSeedLine(f, request));
         request.set_max_edge_length(f.max_edge);
+        for (const std::string& a : o.attributes) request.add_attributes(a);
         RETURN_IF_ERROR(
             FillTimes(f.release_times, "--release-times", request.mutable_release_times()));
         return FillTimes(f.output_times, "--output-times", request.mutable_output_times());
@@ -261,6 +272,7 @@ int RunTimeSurfaces(CliContext& c, const std::string& dataset, const FamilyOptio
         request.set_res_p(f.res_p);
         request.set_res_q(f.res_q);
         request.set_max_edge_length(f.max_edge);
+        for (const std::string& a : o.attributes) request.add_attributes(a);
         return FillTimes(f.output_times, "--output-times", request.mutable_output_times());
       });
       !s.ok())
@@ -341,6 +353,7 @@ void AddFamilyVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs) {
                 ->check(CLI::IsMember({"length", "time"}))
                 ->capture_default_str();
             AddDirectionOption(command, o, /*allow_both=*/false);
+            AddTimedAttributes(command, o);
           });
   AddVerb(app, c, verbs, "streaklines",
           "streak lines: every seed releases particles at --release-times; one .vtp per "
@@ -362,16 +375,17 @@ void AddFamilyVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs) {
   AddVerb(app, c, verbs, "streak-surface",
           "streak surface: a seeding line releasing a row at each --release-times entry; one "
           ".vtp per --output-times entry plus a .pvd",
-          RunStreakSurface, [](CLI::App* command, FamilyOptions& f, IntegrationOptions&) {
+          RunStreakSurface, [](CLI::App* command, FamilyOptions& f, IntegrationOptions& o) {
             AddSeedLine(command, f);
             AddReleaseTimes(command, f);
             AddOutputTimes(command, f);
             AddMaxEdge(command, f);
+            AddTimedAttributes(command, o);
           });
   AddVerb(app, c, verbs, "time-surfaces",
           "time surfaces from a seeding patch released at --seed-time; one .vtp per "
           "--output-times entry (same vertices in the same order) plus a .pvd",
-          RunTimeSurfaces, [](CLI::App* command, FamilyOptions& f, IntegrationOptions&) {
+          RunTimeSurfaces, [](CLI::App* command, FamilyOptions& f, IntegrationOptions& o) {
             command->add_option("--origin", f.origin, "patch corner x,y,z")->required();
             command->add_option("--edge-p", f.edge_p, "first patch edge vector x,y,z")
                 ->required();
@@ -382,6 +396,7 @@ void AddFamilyVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs) {
             AddSeedTime(command, f);
             AddOutputTimes(command, f);
             AddMaxEdge(command, f);
+            AddTimedAttributes(command, o);
           });
 }
 

@@ -172,7 +172,8 @@ void AddSessionVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs) {
                             {"lines", o.lines()},
                             {"triangles", o.triangles()},
                             {"point_arrays", arrays},
-                            {"bytes", o.bytes()}});
+                            {"bytes", o.bytes()},
+                            {"family", o.family()}});
            }
            if (c.json_output && page->one_page()) {
              std::cout << json{{"objects", out}, {"next_page_token", r->next_page_token()}}.dump(2)
@@ -181,9 +182,10 @@ void AddSessionVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs) {
              std::cout << out.dump(2) << std::endl;
            } else {
              for (const auto& o : r->objects())
-               std::printf("%-44s %-15s %s, %llu points\n", o.name().c_str(),
+               std::printf("%-44s %-16s %s, %llu points%s%s\n", o.name().c_str(),
                            ObjectKindName(o.kind()).c_str(), o.dataset().c_str(),
-                           (unsigned long long)o.points());
+                           (unsigned long long)o.points(), o.family().empty() ? "" : ", ",
+                           o.family().c_str());
              if (!r->next_page_token().empty())
                std::printf("next_page_token: %s\n", r->next_page_token().c_str());
            }

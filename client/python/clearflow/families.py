@@ -43,6 +43,7 @@ class FamilyResult:
     """One member per output time, in time order."""
     members: List[FamilyMember] = field(default_factory=list)
     compute_seconds: float = 0.0
+    family: str = ""            # with a session: "sessions/{id}/families/{n}" (reform_family)
 
     @property
     def times(self) -> List[float]:
@@ -100,7 +101,7 @@ def _family(r) -> FamilyResult:
     return FamilyResult(
         members=[FamilyMember(m.time, m.vtp, m.num_points, m.num_lines, m.num_triangles,
                               m.alive, m.ended, m.object) for m in r.members],
-        compute_seconds=r.compute_seconds)
+        compute_seconds=r.compute_seconds, family=r.family)
 
 
 def _params(step, integrator, max_steps, max_time=0.0, direction="forward"):
@@ -177,10 +178,11 @@ class FamilyCalls:
     def streak_surface(self, dataset: str, seed_start, seed_end, release_times, output_times,
                        seed_points: int = 0, step: float = 0.0, integrator: str = "rk4",
                        max_steps: int = 0, session=None, *, max_edge_length: float = 0.0,
-                       keep_geometry: bool = True) -> FamilyResult:
+                       attributes: Sequence[str] = (), keep_geometry: bool = True) -> FamilyResult:
         """ComputeStreakSurfaces: the seeding line releases a row of particles at each
         release time; one triangle mesh per output time, point arrays q, release_time, time,
-        alive, velocity, normals. max_edge_length > 0 inserts seeds along the line (at the
+        alive, velocity, normals (and the derived `attributes`, e.g. "vorticity", each vertex
+        read at the member's time). max_edge_length > 0 inserts seeds along the line (at the
         seed time, in every member) where neighbours end farther apart."""
         return _family(self._call("ComputeStreakSurfaces", pb.ComputeStreakSurfacesRequest(
             dataset=dataset, seed_start=params.vec3(seed_start, "seed_start"),
@@ -188,17 +190,21 @@ class FamilyCalls:
             release_times=time_list(release_times, "release_times"),
             output_times=time_list(output_times, "output_times"),
             params=_params(step, integrator, max_steps), session=params.session_name(session),
-            omit_geometry=not keep_geometry, max_edge_length=max_edge_length)))
+            omit_geometry=not keep_geometry, max_edge_length=max_edge_length,
+            attributes=list(attributes))))
 
     def time_surfaces(self, dataset: str, origin, edge_p, edge_q, output_times,
                       res: Sequence[int] = (0, 0), seed_time: Optional[float] = None,
                       step: float = 0.0, integrator: str = "rk4", max_steps: int = 0,
                       session=None, *, max_edge_length: float = 0.0,
-                      keep_geometry: bool = True) -> FamilyResult:
+                      attributes: Sequence[str] = (), keep_geometry: bool = True) -> FamilyResult:
         """ComputeTimeSurfaces: the patch origin + p edge_p + q edge_q (res = points per
         edge, 0 = 20) released at seed_time; one mesh per output time, every member with the
-        same vertices in the same order; point arrays p, q, time, alive, velocity, normals.
-        max_edge_length > 0 refines by whole grid lines inserted at the seed time."""
+        same vertices in the same order; point arrays p, q, time, alive, velocity, normals and
+        the derived `attributes` ("vorticity", "q", "strain_rate", ...) read at the member's
+        time, blended between the two dataset steps around it. max_edge_length > 0 refines by
+        whole grid lines inserted at the seed time. With a session the result's `family` names
+        the members as one thing (Session.reform_family accepts it)."""
         res_p, res_q = (int(v) for v in res)
         return _family(self._call("ComputeTimeSurfaces", pb.ComputeTimeSurfacesRequest(
             dataset=dataset, origin=params.vec3(origin, "origin"),
@@ -206,4 +212,5 @@ class FamilyCalls:
             res_p=res_p, res_q=res_q, **_optional(seed_time=seed_time),
             output_times=time_list(output_times, "output_times"),
             params=_params(step, integrator, max_steps), session=params.session_name(session),
-            omit_geometry=not keep_geometry, max_edge_length=max_edge_length)))
+            omit_geometry=not keep_geometry, max_edge_length=max_edge_length,
+            attributes=list(attributes))))

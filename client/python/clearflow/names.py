@@ -27,6 +27,10 @@ _KINDS = {
     pb.OBJECT_KIND_TIME_SURFACE: "time_surface",
     pb.OBJECT_KIND_IMPORTED: "imported",
     pb.OBJECT_KIND_GLYPHS: "glyphs",
+    pb.OBJECT_KIND_REFORMED_SURFACE: "reformed_surface",
+    pb.OBJECT_KIND_TENSOR_LINES: "tensor_lines",
+    pb.OBJECT_KIND_STACK: "stack",
+    pb.OBJECT_KIND_STATISTICS: "statistics",
 }
 _FORMATS = {
     pb.DATASET_FORMAT_BUILTIN: "builtin",

@@ -84,6 +84,7 @@ class ObjectInfo:
     triangles: int
     point_arrays: List[str]
     bytes: int                    # server memory the object holds
+    family: str = ""              # sessions/{id}/families/{n} for a member of a family
 
 
 @dataclass

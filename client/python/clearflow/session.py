@@ -6,14 +6,14 @@
 """
 from typing import List, Optional
 
-from clearflow import names, params, results, visibility
+from clearflow import names, params, reform, results, visibility
 from clearflow.results import ObjectInfo, SessionInfo
 from clearflow.v1 import clearflow_service_pb2 as pb
 
 
 def _object_info(o: pb.ObjectInfo) -> ObjectInfo:
     return ObjectInfo(o.name, names.object_kind(o.kind), o.dataset, o.points, o.lines,
-                      o.triangles, list(o.point_arrays), o.bytes)
+                      o.triangles, list(o.point_arrays), o.bytes, o.family)
 
 
 class Session:
@@ -115,6 +115,32 @@ class Session:
         omit_geometry=False is passed."""
         kwargs.setdefault("omit_geometry", True)
         return self._client.glyphs(dataset, session=self, **kwargs)
+
+    def reform(self, obj, iterations: int = 0, tolerance: float = 0.0, tensor_lines: int = 0,
+               keep_geometry: bool = False) -> "reform.ReformResult":
+        """ReformSurface: lays a surface of this session flat (ARAP from a conformal start,
+        at most `iterations` (0 = 50) local/global steps, stopping below the relative energy
+        change `tolerance` (0 = 1e-6)); stored as "{object}/reformed" with the metric tensor
+        (metric_area, metric_eigenvalues, metric_e0, metric_e1), <vector>_reformed and
+        tangential_ratio; tensor_lines > 0 also traces that many tensor lines of the metric.
+        Returns a ReformResult (the keys of `clearflow --json reform`). INVALID_ARGUMENT
+        names the field for a disconnected, closed or non-manifold surface."""
+        return reform.reform_result(self._client._call("ReformSurface", reform.reform_request(
+            obj, iterations, tolerance, tensor_lines, keep_geometry)))
+
+    def reform_family(self, objects, iterations: int = 0, tolerance: float = 0.0,
+                      spacing: Optional[float] = None, spacing_per_time: Optional[float] = None,
+                      statistic: str = "", reference: int = 0, glyph_stride: int = 0,
+                      keep_geometry: bool = False) -> "reform.ReformFamilyResult":
+        """ReformFamily: reforms every member (a list of objects of one family, or the family
+        name of a time_surfaces() result), stacks them along +z (spacing apart, or
+        spacing_per_time per unit of time; neither: 0.25 of the largest flat extent), each
+        rigidly aligned to the previous one (alignment_rms), and with `statistic` (a point
+        array, "<vector>_magnitude" for a length) the per-point mean, median, variance and
+        quartiles over the members as box plots over member `reference`."""
+        return reform.family_result(self._client._call("ReformFamily", reform.family_request(
+            objects, iterations, tolerance, spacing, spacing_per_time, statistic, reference,
+            glyph_stride, keep_geometry)))
 
     def import_object(self, vtp, dataset: str = "") -> ObjectInfo:
         """ImportObject: uploads a .vtp (bytes, or a path to read) as an object of kind

@@ -1,0 +1,421 @@
+// ReformSurface, ReformFamily, ComputeFamilyStatistics (Paper D): translate, run
+// common/reform on session objects, store the results as objects derived from their sources
+// ("{source}/reformed", "/tensor_lines", "/stack", "/statistics", see SessionStore).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <optional>
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "common/io/vtp_writer.h"
+#include "common/reform/arap_reformation.h"
+#include "common/reform/distortion.h"
+#include "common/reform/family_stack.h"
+#include "common/reform/point_statistics.h"
+#include "common/reform/reformed_surface.h"
+#include "common/reform/tensor_lines.h"
+#include "common/status/field_violation.h"
+#include "common/status/status_macros.h"
+#include "server/service/clearflow_service.h"
+
+namespace clearflow::server {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+constexpr uint32_t kMaxIterations = 10'000;
+constexpr uint32_t kMaxTensorLines = 10'000;
+constexpr size_t kMaxMembers = 1'000;
+constexpr size_t kDefaultBoxPlots = 400;
+
+// "sessions/S/objects/7[/...]" or "sessions/S/families/2" -> "sessions/S" (the strand a call
+// on it runs on); "" for any other shape (the store then names what is wrong).
+std::string_view SessionOfName(std::string_view name) {
+  for (std::string_view infix : {"/objects/", "/families/"})
+    if (const size_t at = name.find(infix); at != std::string_view::npos) return name.substr(0, at);
+  return {};
+}
+
+absl::StatusOr<reform::ReformParams> ParamsFromProto(const v1::ReformParams& p,
+                                                     const std::string& field) {
+  reform::ReformParams params;
+  if (p.max_iterations() > kMaxIterations)
+    return status::InvalidField(absl::StrCat(field, ".max_iterations"),
+                                absl::StrCat("must be in [0, ", kMaxIterations,
+                                             "] (0 = 50), got ", p.max_iterations()));
+  if (!(std::isfinite(p.tolerance()) && p.tolerance() >= 0 && p.tolerance() < 1))
+    return status::InvalidField(absl::StrCat(field, ".tolerance"),
+                                absl::StrCat("must be in [0, 1) (0 = 1e-6), got ", p.tolerance()));
+  if (p.max_iterations() > 0) params.max_iterations = int(p.max_iterations());
+  if (p.tolerance() > 0) params.tolerance = p.tolerance();
+  return params;
+}
+
+void ToProto(const reform::DistortionFigures& d, v1::Distortion* out) {
+  out->set_area_ratio_mean(d.area_ratio_mean);
+  out->set_area_ratio_min(d.area_ratio_min);
+  out->set_area_ratio_max(d.area_ratio_max);
+  out->set_area_symmetric_mean(d.area_symmetric_mean);
+  out->set_area_symmetric_max(d.area_symmetric_max);
+  out->set_conformal_mean(d.conformal_mean);
+  out->set_conformal_max(d.conformal_max);
+  out->set_flips(uint64_t(d.flips));
+}
+
+// A surface's time: its `time` array's first finite value (every vertex of a time-surface
+// member has the member's time); NaN when it has none.
+double SurfaceTime(const mesh::PolyData& surface) {
+  if (const mesh::DataArray* t = surface.FindPointArray("time"))
+    for (float v : t->values)
+      if (std::isfinite(v)) return double(v);
+  return NAN;
+}
+
+// What one reformation gives: the layout, its figures and the flat surface with its arrays.
+struct ReformedObject {
+  reform::Reformation reformation;
+  reform::DistortionFigures distortion;
+  mesh::PolyData flat;
+};
+
+// Errors carry `field` (the request field that named the surface).
+absl::StatusOr<ReformedObject> ReformObject(const mesh::PolyData& surface,
+                                            const reform::ReformParams& params,
+                                            const std::string& field) {
+  if (surface.triangles.empty())
+    return status::InvalidField(field, "has no triangles: only a surface can be reformed");
+  auto reformation = reform::ReformPlanar(surface, params);
+  if (!reformation.ok()) {
+    const std::string message(reformation.status().message());
+    if (reformation.status().code() == absl::StatusCode::kInvalidArgument)
+      return status::InvalidField(field, message, absl::StrCat(field, ": ", message));
+    return absl::Status(reformation.status().code(), absl::StrCat(field, ": ", message));
+  }
+  ReformedObject out;
+  out.reformation = std::move(*reformation);
+  out.distortion = reform::MeasureDistortion(surface, out.reformation.uv);
+  ASSIGN_OR_RETURN(out.flat, reform::ReformedSurface(surface, out.reformation.uv));
+  return out;
+}
+
+// The per-point metric tensor of a reformed surface from its arrays (metric_tensor.h).
+std::vector<Eigen::Matrix2d> MetricOf(const mesh::PolyData& flat) {
+  std::vector<Eigen::Matrix2d> metric(flat.points.size(),
+                                      Eigen::Matrix2d::Constant(std::nan("")));
+  const mesh::DataArray* l = flat.FindPointArray("metric_eigenvalues");
+  const mesh::DataArray* e0 = flat.FindPointArray("metric_e0");
+  const mesh::DataArray* e1 = flat.FindPointArray("metric_e1");
+  if (!l || !e0 || !e1) return metric;
+  for (size_t p = 0; p < metric.size(); ++p) {
+    const Eigen::Vector2d a(e0->values[3 * p], e0->values[3 * p + 1]);
+    const Eigen::Vector2d b(e1->values[3 * p], e1->values[3 * p + 1]);
+    metric[p] = double(l->values[2 * p]) * a * a.transpose() +
+                double(l->values[2 * p + 1]) * b * b.transpose();
+  }
+  return metric;
+}
+
+// The members a family request names: its objects in order, or, when it names one family,
+// that family's members in the order they were made. Field errors name objects[k].
+absl::StatusOr<std::vector<std::shared_ptr<const SessionObject>>> ResolveMembers(
+    SessionStore& sessions, const google::protobuf::RepeatedPtrField<std::string>& names) {
+  if (names.empty())
+    return status::InvalidField("objects", "must name the members (or one family)");
+  if (size_t(names.size()) > kMaxMembers)
+    return status::InvalidField("objects", absl::StrCat("names ", names.size(),
+                                                        " members, at most ", kMaxMembers));
+  std::vector<std::shared_ptr<const SessionObject>> members;
+  if (names.size() == 1 && absl::StrContains(names[0], "/families/")) {
+    const std::string session(SessionOfName(names[0]));
+    ASSIGN_OR_RETURN(auto all, sessions.ListObjects(session));
+    for (auto& o : all)
+      if (o->family == names[0]) members.push_back(o);
+    if (members.empty())
+      return status::InvalidField("objects[0]", absl::StrCat("family '", names[0],
+                                                             "' has no members in its session"));
+    return members;
+  }
+  for (int k = 0; k < names.size(); ++k) {
+    auto o = sessions.GetObject(names[k]);
+    const std::string field = absl::StrCat("objects[", k, "]");
+    if (!o.ok()) {
+      const std::string message = absl::StrCat(field, ": ", o.status().message());
+      if (o.status().code() == absl::StatusCode::kInvalidArgument)
+        return status::InvalidField(field, std::string(o.status().message()), message);
+      return absl::Status(o.status().code(), message);
+    }
+    if (k > 0 && SessionOfName(names[k]) != SessionOfName(names[0]))
+      return status::InvalidField(field, "must be in the same session as objects[0]");
+    members.push_back(*o);
+  }
+  return members;
+}
+
+// Members of one family share their vertices (the same path lines, in the same order).
+absl::Status CheckCorresponding(const std::vector<std::shared_ptr<const SessionObject>>& members) {
+  for (size_t k = 1; k < members.size(); ++k)
+    if (members[k]->geometry.points.size() != members[0]->geometry.points.size() ||
+        members[k]->geometry.triangles.size() != members[0]->geometry.triangles.size())
+      return status::InvalidField(
+          absl::StrCat("objects[", k, "]"),
+          absl::StrCat("has ", members[k]->geometry.points.size(), " points and ",
+                       members[k]->geometry.triangles.size(), " triangles, objects[0] ",
+                       members[0]->geometry.points.size(), " and ",
+                       members[0]->geometry.triangles.size(),
+                       ": a family's members share their vertices (time surfaces of one call)"));
+  return absl::OkStatus();
+}
+
+// Every placed member in one mesh (vertex k of member m is m * n + k), with the point arrays
+// all members have and `member` (0, 1, ...) and `member_time`.
+mesh::PolyData StackMesh(const std::vector<mesh::PolyData>& placed,
+                         const std::vector<double>& times) {
+  mesh::PolyData stack;
+  if (placed.empty()) return stack;
+  const size_t n = placed[0].points.size();
+  for (const mesh::PolyData& m : placed) {
+    const int64_t base = int64_t(stack.points.size());
+    stack.points.insert(stack.points.end(), m.points.begin(), m.points.end());
+    for (const auto& t : m.triangles) stack.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  }
+  for (const mesh::DataArray& a : placed[0].point_data) {
+    bool everywhere = true;
+    for (const mesh::PolyData& m : placed) {
+      const mesh::DataArray* b = m.FindPointArray(a.name);
+      everywhere = everywhere && b && b->components == a.components && b->NumTuples() == int64_t(n);
+    }
+    if (!everywhere) continue;
+    mesh::DataArray out{a.name, a.components, {}};
+    for (const mesh::PolyData& m : placed) {
+      const mesh::DataArray* b = m.FindPointArray(a.name);
+      out.values.insert(out.values.end(), b->values.begin(), b->values.end());
+    }
+    stack.point_data.push_back(std::move(out));
+  }
+  mesh::DataArray member{"member", 1, {}}, member_time{"member_time", 1, {}};
+  for (size_t m = 0; m < placed.size(); ++m) {
+    member.values.insert(member.values.end(), n, float(m));
+    member_time.values.insert(member_time.values.end(), n, float(times[m]));
+  }
+  stack.point_data.push_back(std::move(member));
+  stack.point_data.push_back(std::move(member_time));
+  return stack;
+}
+
+struct StatisticsResult {
+  mesh::PolyData glyphs;
+  double mean_variance = 0, mean_iqr = 0;
+};
+
+// Per-point statistics of `statistic` over the members, as box plots over member `reference`.
+absl::StatusOr<StatisticsResult> FamilyStatistics(
+    const std::vector<std::shared_ptr<const SessionObject>>& members, const std::string& statistic,
+    uint32_t reference, uint32_t stride) {
+  if (reference >= members.size())
+    return status::InvalidField("reference", absl::StrCat("must be below the ", members.size(),
+                                                          " members, got ", reference));
+  std::vector<mesh::PolyData> surfaces;
+  surfaces.reserve(members.size());
+  for (const auto& m : members) surfaces.push_back(m->geometry);
+  auto stats = reform::ComputePointStatistics(surfaces, statistic);
+  if (!stats.ok()) {
+    const std::string message(stats.status().message());
+    if (stats.status().code() == absl::StatusCode::kInvalidArgument)
+      return status::InvalidField("statistic", message, absl::StrCat("statistic: ", message));
+    return stats.status();
+  }
+  const mesh::PolyData& ref = surfaces[reference];
+  const uint32_t every =
+      stride > 0 ? stride
+                 : uint32_t(std::max<size_t>(1, ref.points.size() / kDefaultBoxPlots));
+  StatisticsResult out;
+  ASSIGN_OR_RETURN(out.glyphs, reform::StatisticsGlyphSet(ref, *stats, int(every)));
+  size_t counted = 0;
+  for (size_t p = 0; p < stats->variance.size(); ++p)
+    if (std::isfinite(stats->variance[p]) && std::isfinite(stats->iqr[p])) {
+      out.mean_variance += stats->variance[p];
+      out.mean_iqr += stats->iqr[p];
+      ++counted;
+    }
+  if (counted > 0) {
+    out.mean_variance /= double(counted);
+    out.mean_iqr /= double(counted);
+  }
+  return out;
+}
+
+}  // namespace
+
+grpc::Status ClearFlowServiceImpl::ReformSurface(grpc::ServerContext* context,
+                                                 const v1::ReformSurfaceRequest* request,
+                                                 v1::ReformSurfaceResponse* response) {
+  return Serve(context, {"ReformSurface", SessionOfName(request->object()), ""}, response,
+               [&](Call&) -> absl::Status {
+                 const auto start = Clock::now();
+                 ASSIGN_OR_RETURN(reform::ReformParams params,
+                                  ParamsFromProto(request->params(), "params"));
+                 if (request->tensor_lines() > kMaxTensorLines)
+                   return status::InvalidField(
+                       "tensor_lines", absl::StrCat("must be in [0, ", kMaxTensorLines,
+                                                    "], got ", request->tensor_lines()));
+                 ASSIGN_OR_RETURN(auto source,
+                                  status::NameField(sessions_.GetObject(request->object()),
+                                                    "object"));
+                 ASSIGN_OR_RETURN(ReformedObject r,
+                                  ReformObject(source->geometry, params, "object"));
+                 response->set_iterations(uint32_t(r.reformation.iterations));
+                 response->set_converged(r.reformation.converged);
+                 response->set_energy(r.reformation.energy);
+                 ToProto(r.distortion, response->mutable_distortion());
+                 response->set_conformal_seconds(r.reformation.seconds_conformal);
+                 response->set_factorization_seconds(r.reformation.seconds_factorization);
+                 response->set_iteration_seconds(r.reformation.seconds_iterations);
+                 response->set_boundary_loops(uint64_t(r.reformation.topology.boundary_loops));
+                 if (request->tensor_lines() > 0) {
+                   auto lines = reform::MetricTensorLines(r.flat, MetricOf(r.flat),
+                                                          int(request->tensor_lines()));
+                   if (!lines.ok()) return status::NameField(lines.status(), "tensor_lines");
+                   if (!request->omit_geometry())
+                     response->set_tensor_lines_vtp(io::VtpBytes(*lines));
+                   ASSIGN_OR_RETURN(std::string name,
+                                    sessions_.AddDerivedObject(source->name, "tensor_lines",
+                                                               "tensor_lines", source->dataset,
+                                                               std::move(*lines)));
+                   response->set_tensor_lines(name);
+                 }
+                 if (!request->omit_geometry()) response->set_vtp(io::VtpBytes(r.flat));
+                 ASSIGN_OR_RETURN(std::string name,
+                                  sessions_.AddDerivedObject(source->name, "reformed",
+                                                             "reformed_surface", source->dataset,
+                                                             std::move(r.flat)));
+                 response->set_object(name);
+                 response->set_compute_seconds(SecondsSince(start));
+                 return absl::OkStatus();
+               });
+}
+
+grpc::Status ClearFlowServiceImpl::ReformFamily(grpc::ServerContext* context,
+                                                const v1::ReformFamilyRequest* request,
+                                                v1::ReformFamilyResponse* response) {
+  const std::string_view session =
+      request->objects().empty() ? std::string_view() : SessionOfName(request->objects(0));
+  return Serve(context, {"ReformFamily", session, ""}, response, [&](Call&) -> absl::Status {
+    const auto start = Clock::now();
+    ASSIGN_OR_RETURN(reform::ReformParams params, ParamsFromProto(request->params(), "params"));
+    reform::StackParams stack_params;
+    if (request->has_spacing_distance()) {
+      if (!(std::isfinite(request->spacing_distance()) && request->spacing_distance() >= 0))
+        return status::InvalidField("spacing_distance",
+                                    absl::StrCat("must be finite and >= 0, got ",
+                                                 request->spacing_distance()));
+      stack_params.spacing = request->spacing_distance();
+    }
+    if (request->has_spacing_per_time()) {
+      if (!(std::isfinite(request->spacing_per_time()) && request->spacing_per_time() >= 0))
+        return status::InvalidField("spacing_per_time",
+                                    absl::StrCat("must be finite and >= 0, got ",
+                                                 request->spacing_per_time()));
+      stack_params.spacing_per_time = request->spacing_per_time();
+    }
+    ASSIGN_OR_RETURN(auto members, ResolveMembers(sessions_, request->objects()));
+    RETURN_IF_ERROR(CheckCorresponding(members));
+    if (!request->statistic().empty() && request->reference() >= members.size())
+      return status::InvalidField("reference", absl::StrCat("must be below the ", members.size(),
+                                                            " members, got ",
+                                                            request->reference()));
+    // One member per thread (each solve on one core): a family is many small surfaces.
+    params.num_threads = 1;
+    std::vector<absl::StatusOr<ReformedObject>> reformed(members.size(),
+                                                         absl::UnknownError("not run"));
+#pragma omp parallel for schedule(dynamic, 1)
+    for (size_t k = 0; k < members.size(); ++k)
+      reformed[k] = ReformObject(members[k]->geometry, params, absl::StrCat("objects[", k, "]"));
+    std::vector<mesh::PolyData> flats;
+    std::vector<double> times;
+    for (size_t k = 0; k < members.size(); ++k) {
+      if (!reformed[k].ok()) return reformed[k].status();
+      flats.push_back(reformed[k]->flat);
+      times.push_back(SurfaceTime(members[k]->geometry));
+    }
+    // Without times (imported members) the stack spaces them by index.
+    for (size_t k = 0; k < times.size(); ++k)
+      if (!std::isfinite(times[k])) times[k] = double(k);
+    auto stacked = reform::StackFamily(flats, times, stack_params);
+    if (!stacked.ok()) return status::NameField(stacked.status(), "objects");
+    for (size_t k = 0; k < members.size(); ++k) {
+      v1::ReformedMember* m = response->add_members();
+      m->set_source(members[k]->name);
+      m->set_time(SurfaceTime(members[k]->geometry));
+      m->set_iterations(uint32_t(reformed[k]->reformation.iterations));
+      ToProto(reformed[k]->distortion, m->mutable_distortion());
+      m->set_alignment_rms(stacked->alignment_rms[k]);
+      m->set_height(stacked->heights[k]);
+      if (!request->omit_geometry()) m->set_vtp(io::VtpBytes(flats[k]));
+      ASSIGN_OR_RETURN(std::string name,
+                       sessions_.AddDerivedObject(members[k]->name, "reformed",
+                                                  "reformed_surface", members[k]->dataset,
+                                                  std::move(flats[k]), members[k]->family));
+      m->set_object(name);
+    }
+    mesh::PolyData stack = StackMesh(stacked->members, times);
+    if (!request->omit_geometry()) response->set_stack_vtp(io::VtpBytes(stack));
+    ASSIGN_OR_RETURN(std::string stack_name,
+                     sessions_.AddDerivedObject(members[0]->name, "stack", "stack",
+                                                members[0]->dataset, std::move(stack),
+                                                members[0]->family));
+    response->set_stack(stack_name);
+    response->set_family(members[0]->family);
+    if (!request->statistic().empty()) {
+      ASSIGN_OR_RETURN(StatisticsResult stats,
+                       FamilyStatistics(members, request->statistic(), request->reference(),
+                                        request->glyph_stride()));
+      if (!request->omit_geometry()) response->set_statistics_vtp(io::VtpBytes(stats.glyphs));
+      const auto& ref = members[request->reference()];
+      ASSIGN_OR_RETURN(std::string name,
+                       sessions_.AddDerivedObject(ref->name, "statistics", "statistics",
+                                                  ref->dataset, std::move(stats.glyphs),
+                                                  ref->family));
+      response->set_statistics(name);
+    }
+    response->set_compute_seconds(SecondsSince(start));
+    return absl::OkStatus();
+  });
+}
+
+grpc::Status ClearFlowServiceImpl::ComputeFamilyStatistics(
+    grpc::ServerContext* context, const v1::ComputeFamilyStatisticsRequest* request,
+    v1::ComputeFamilyStatisticsResponse* response) {
+  const std::string_view session =
+      request->objects().empty() ? std::string_view() : SessionOfName(request->objects(0));
+  return Serve(context, {"ComputeFamilyStatistics", session, ""}, response,
+               [&](Call&) -> absl::Status {
+                 const auto start = Clock::now();
+                 if (request->statistic().empty())
+                   return status::InvalidField("statistic", "must name a point array");
+                 ASSIGN_OR_RETURN(auto members, ResolveMembers(sessions_, request->objects()));
+                 RETURN_IF_ERROR(CheckCorresponding(members));
+                 ASSIGN_OR_RETURN(StatisticsResult stats,
+                                  FamilyStatistics(members, request->statistic(),
+                                                   request->reference(), request->glyph_stride()));
+                 response->set_glyphs(stats.glyphs.verts.size());
+                 response->set_mean_variance(stats.mean_variance);
+                 response->set_mean_iqr(stats.mean_iqr);
+                 if (!request->omit_geometry()) response->set_vtp(io::VtpBytes(stats.glyphs));
+                 const auto& ref = members[request->reference()];
+                 ASSIGN_OR_RETURN(std::string name,
+                                  sessions_.AddDerivedObject(ref->name, "statistics",
+                                                             "statistics", ref->dataset,
+                                                             std::move(stats.glyphs),
+                                                             ref->family));
+                 response->set_object(name);
+                 response->set_compute_seconds(SecondsSince(start));
+                 return absl::OkStatus();
+               });
+}
+
+}  // namespace clearflow::server
