@@ -43,3 +43,9 @@ clearflow_add_bench(interactive_latency_bench SOURCES interactive_latency_bench.
 clearflow_add_bench(glyph_bench SOURCES glyph_bench.cc
                     LIBS clearflow::glyphs clearflow::analytic clearflow::io OpenMP::OpenMP_CXX)
 target_compile_definitions(glyph_bench PRIVATE CLEARFLOW_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+
+# Planar reformation (Paper D): ARAP from an LSCM start on the CGAL anchor's meshes (wavy100,
+# scroll, scroll_bulge; wavy300 as a path); bench/run_reform_vs_cgal.sh runs it next to CGAL.
+clearflow_add_bench(reform_bench SOURCES reform_bench.cc
+                    LIBS clearflow::reform clearflow::io OpenMP::OpenMP_CXX)
+target_compile_definitions(reform_bench PRIVATE CLEARFLOW_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")

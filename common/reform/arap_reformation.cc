@@ -35,7 +35,7 @@ struct ArapSystem {
   // Corners of each point (CSR, in triangle order): the right-hand side gathers them in this
   // fixed order, so the sums do not depend on the threads.
   std::vector<int64_t> corner_offsets, corner_list;
-  std::vector<std::pair<int64_t, double>> pin_coupling;  // (row, K(row, pin)) of the free rows
+  std::vector<double> pin_coupling;  // K(row, pin) of the free rows
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt;
 };
 
@@ -69,8 +69,7 @@ absl::Status BuildSystem(const mesh::PolyData& surface, const internal::SurfaceA
       }
     }
   }
-  for (int64_t r = 1; r < n; ++r)
-    if (pin_column[size_t(r)] != 0) sys.pin_coupling.emplace_back(r - 1, pin_column[size_t(r)]);
+  sys.pin_coupling.assign(pin_column.begin() + 1, pin_column.end());
 
   sys.corner_offsets.assign(size_t(n) + 1, 0);
   for (const auto& c : sys.corners)
@@ -121,7 +120,7 @@ double LocalStep(const internal::SurfaceAnalysis& a, const ArapSystem& sys,
       uv_term += 0.5 * f.cot[size_t(k)] * du.squaredNorm();
     }
     const double cos_part = s(0, 0) + s(1, 1), sin_part = s(1, 0) - s(0, 1);
-    const double norm = std::hypot(cos_part, sin_part);
+    const double norm = std::sqrt(cos_part * cos_part + sin_part * sin_part);
     Eigen::Matrix2d r = Eigen::Matrix2d::Identity();
     if (norm > 0) r << cos_part / norm, -sin_part / norm, sin_part / norm, cos_part / norm;
     energy[size_t(t)] = std::max(0.0, uv_term - norm + sys.rest_term[size_t(t)]);
@@ -135,23 +134,49 @@ double LocalStep(const internal::SurfaceAnalysis& a, const ArapSystem& sys,
   return std::accumulate(energy.begin(), energy.end(), 0.0);
 }
 
+// x = K^-1 b for u and v together, K = P^T L D L^T P from the factorization. Eigen's solve
+// walks the factor once per right-hand side; one walk with a 2-vector per row halves the memory
+// traffic, which is what the solve is bound by. `y` holds b in the factor's order on entry.
+void SolveInPlace(const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower>& ldlt,
+                  std::vector<Eigen::Vector2d>& y) {
+  const Eigen::SparseMatrix<double>& l = ldlt.matrixL().nestedExpression();  // unit lower
+  const Eigen::VectorXd& d = ldlt.vectorD();
+  const int64_t n = l.outerSize();
+  for (int64_t j = 0; j < n; ++j) {
+    const Eigen::Vector2d yj = y[size_t(j)];
+    for (Eigen::SparseMatrix<double>::InnerIterator it(l, j); it; ++it)
+      y[size_t(it.index())] -= it.value() * yj;
+  }
+  for (int64_t j = 0; j < n; ++j) y[size_t(j)] /= d(j);
+  for (int64_t j = n - 1; j >= 0; --j) {
+    Eigen::Vector2d yj = y[size_t(j)];
+    for (Eigen::SparseMatrix<double>::InnerIterator it(l, j); it; ++it)
+      yj -= it.value() * y[size_t(it.index())];
+    y[size_t(j)] = yj;
+  }
+}
+
 // Global step: gathers the right-hand side per point and solves K uv = b for u and v at once.
 absl::Status GlobalStep(const ArapSystem& sys, const std::vector<Eigen::Vector2d>& corner_rhs,
-                        int threads, std::vector<Eigen::Vector2d>& uv) {
+                        int threads, std::vector<Eigen::Vector2d>& uv,
+                        std::vector<Eigen::Vector2d>& work) {
   const int64_t n = int64_t(uv.size());
-  Eigen::MatrixX2d rhs(n - 1, 2);
+  const auto& perm = sys.ldlt.permutationP().indices();  // empty: the identity
+  const auto slot = [&](int64_t row) { return perm.size() > 0 ? int64_t(perm(row)) : row; };
+  work.resize(size_t(n - 1));
 #pragma omp parallel for num_threads(threads) schedule(static)
   for (int64_t v = 1; v < n; ++v) {
-    Eigen::Vector2d b = Eigen::Vector2d::Zero();
+    Eigen::Vector2d b = -sys.pin_coupling[size_t(v - 1)] * uv[0];
     for (int64_t i = sys.corner_offsets[size_t(v)]; i < sys.corner_offsets[size_t(v) + 1]; ++i)
       b += corner_rhs[size_t(sys.corner_list[size_t(i)])];
-    rhs.row(v - 1) = b.transpose();
+    work[size_t(slot(v - 1))] = b;
   }
-  for (const auto& [row, k] : sys.pin_coupling) rhs.row(row) -= k * uv[0].transpose();
-  const Eigen::MatrixX2d x = sys.ldlt.solve(rhs);
-  if (sys.ldlt.info() != Eigen::Success || !x.allFinite())
-    return absl::InternalError("planar reformation: the global solve of surface failed");
-  for (int64_t v = 1; v < n; ++v) uv[size_t(v)] = x.row(v - 1).transpose();
+  SolveInPlace(sys.ldlt, work);
+  for (int64_t v = 1; v < n; ++v) {
+    uv[size_t(v)] = work[size_t(slot(v - 1))];
+    if (!uv[size_t(v)].allFinite())
+      return absl::InternalError("planar reformation: the global solve of surface failed");
+  }
   return absl::OkStatus();
 }
 
@@ -190,11 +215,12 @@ absl::StatusOr<Reformation> ReformPlanar(const mesh::PolyData& surface,
   start = Clock::now();
   std::vector<Eigen::Vector2d> corner_rhs(3 * analysis.triangles.size());
   std::vector<double> energy(analysis.triangles.size());
+  std::vector<Eigen::Vector2d> work;
   double e = LocalStep(analysis, sys, uv, threads, corner_rhs, energy);
   const double floor = kIsometryEnergyFraction * analysis.total_area;
   const double tiny = std::numeric_limits<double>::min();
   while (out.iterations < params.max_iterations && !out.converged) {
-    RETURN_IF_ERROR(GlobalStep(sys, corner_rhs, threads, uv));
+    RETURN_IF_ERROR(GlobalStep(sys, corner_rhs, threads, uv, work));
     const double e_prev = e;
     e = LocalStep(analysis, sys, uv, threads, corner_rhs, energy);
     ++out.iterations;

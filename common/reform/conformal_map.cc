@@ -66,14 +66,27 @@ std::pair<int64_t, int64_t> ChoosePins(const mesh::PolyData& surface,
   return pins;
 }
 
-// E = 1/2 x^T M x over x = (u_0, v_0, u_1, v_1, ...) of the used points: per triangle, the
-// Dirichlet part puts cot/2 Laplacian weights on each edge for u and for v, and the area part
-// -cot_scale/2 (u_a v_b - u_b v_a) per directed edge a -> b (so that a near-sliver, whose
-// cotangents are scaled, keeps E_D,t >= |A_t| and the whole stays positive semi-definite).
+// E = 1/2 x^T M x over x = (u_0 .. u_n-1, v_0 .. v_n-1) of the used points. The Dirichlet part
+// puts cot/2 Laplacian weights on each edge, for u and for v. The area part is
+// -1/2 (u_a v_b - u_b v_a) per directed edge a -> b of each triangle; summed with weight 1 over
+// all triangles it cancels on interior edges, leaving the boundary loops alone, where u and v
+// then couple (the factor is ~1/3 smaller than with coupling everywhere). A near-sliver whose
+// cotangents were scaled must scale its area term too (E_D,t >= |A_t| keeps the whole positive
+// semi-definite), and a degenerate triangle has none: then the terms stay per triangle.
 std::vector<Eigen::Triplet<double>> ConformalTriplets(const mesh::PolyData& surface,
                                                       const internal::SurfaceAnalysis& a) {
+  const int64_t n = int64_t(a.used_points.size());
+  bool unit_weights = true;
+  for (const internal::FlatTriangle& f : a.triangles)
+    unit_weights = unit_weights && !f.degenerate && f.cot_scale == 1;
   std::vector<Eigen::Triplet<double>> m;
-  m.reserve(a.triangles.size() * 24);
+  m.reserve(a.triangles.size() * (unit_weights ? 12 : 24));
+  auto add_area_edge = [&](int64_t i, int64_t j, double h) {  // -h (u_i v_j - u_j v_i)
+    m.emplace_back(i, n + j, -h);
+    m.emplace_back(n + j, i, -h);
+    m.emplace_back(j, n + i, h);
+    m.emplace_back(n + i, j, h);
+  };
   for (size_t t = 0; t < a.triangles.size(); ++t) {
     const internal::FlatTriangle& f = a.triangles[t];
     const auto& tri = surface.triangles[t];
@@ -81,21 +94,20 @@ std::vector<Eigen::Triplet<double>> ConformalTriplets(const mesh::PolyData& surf
       const int64_t i = a.compact_index[size_t(tri[size_t((k + 1) % 3)])];
       const int64_t j = a.compact_index[size_t(tri[size_t((k + 2) % 3)])];
       const double w = 0.5 * f.cot[size_t(k)];
-      for (int c = 0; c < 2; ++c) {
-        m.emplace_back(2 * i + c, 2 * i + c, w);
-        m.emplace_back(2 * j + c, 2 * j + c, w);
-        m.emplace_back(2 * i + c, 2 * j + c, -w);
-        m.emplace_back(2 * j + c, 2 * i + c, -w);
+      for (int64_t c : {int64_t{0}, n}) {
+        m.emplace_back(c + i, c + i, w);
+        m.emplace_back(c + j, c + j, w);
+        m.emplace_back(c + i, c + j, -w);
+        m.emplace_back(c + j, c + i, -w);
       }
-      if (f.degenerate) continue;
-      // Edge i -> j: -s/2 (u_i v_j - u_j v_i).
-      const double h = 0.5 * f.cot_scale;
-      m.emplace_back(2 * i, 2 * j + 1, -h);
-      m.emplace_back(2 * j + 1, 2 * i, -h);
-      m.emplace_back(2 * j, 2 * i + 1, h);
-      m.emplace_back(2 * i + 1, 2 * j, h);
+      if (!unit_weights && !f.degenerate) add_area_edge(i, j, 0.5 * f.cot_scale);
     }
   }
+  if (unit_weights)
+    for (const std::vector<int64_t>& loop : a.boundary_loops)
+      for (size_t e = 0; e < loop.size(); ++e)
+        add_area_edge(a.compact_index[size_t(loop[e])],
+                      a.compact_index[size_t(loop[(e + 1) % loop.size()])], 0.5);
   return m;
 }
 
@@ -128,12 +140,12 @@ absl::StatusOr<std::vector<Eigen::Vector2d>> ConformalMapOfUsedPoints(
                                                          : analysis.boundary_points.front();
   const int64_t pin_p = analysis.compact_index[size_t(p)], pin_q = analysis.compact_index[size_t(q)];
   Eigen::VectorXd pinned_value = Eigen::VectorXd::Zero(2 * n);
-  pinned_value(2 * pin_q) = (Point(surface, q) - Point(surface, p)).norm();
+  pinned_value(pin_q) = (Point(surface, q) - Point(surface, p)).norm();  // u of q
   // Free variables keep their order; the four pinned ones move to the right-hand side.
   std::vector<int64_t> free_index(size_t(2 * n));
   int64_t num_free = 0;
   for (int64_t x = 0; x < 2 * n; ++x) {
-    const bool pinned = x / 2 == pin_p || x / 2 == pin_q;
+    const bool pinned = x % n == pin_p || x % n == pin_q;
     free_index[size_t(x)] = pinned ? -1 : num_free++;
   }
   std::vector<Eigen::Triplet<double>> reduced;
@@ -159,8 +171,8 @@ absl::StatusOr<std::vector<Eigen::Vector2d>> ConformalMapOfUsedPoints(
   std::vector<Eigen::Vector2d> uv(static_cast<size_t>(n));
   for (int64_t v = 0; v < n; ++v)
     for (int c = 0; c < 2; ++c) {
-      const int64_t f = free_index[size_t(2 * v + c)];
-      uv[size_t(v)](c) = f < 0 ? pinned_value(2 * v + c) : x(f);
+      const int64_t f = free_index[size_t(c * n + v)];
+      uv[size_t(v)](c) = f < 0 ? pinned_value(c * n + v) : x(f);
     }
   MatchArea(surface, analysis, uv);
   return uv;

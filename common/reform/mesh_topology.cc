@@ -63,19 +63,27 @@ absl::Status CheckIndices(const mesh::PolyData& surface) {
   return absl::OkStatus();
 }
 
+// Half-edges grouped by their undirected edge: a counting sort by the lower vertex, then a small
+// sort within each vertex's bucket (a few entries), which beats one sort of all 3F by far.
 std::vector<HalfEdge> SortedHalfEdges(const mesh::PolyData& surface) {
-  std::vector<HalfEdge> edges;
-  edges.reserve(surface.triangles.size() * 3);
+  std::vector<int64_t> start(surface.points.size() + 1, 0);
+  for (const auto& tri : surface.triangles)
+    for (int k = 0; k < 3; ++k) ++start[size_t(std::min(tri[size_t(k)], tri[size_t((k + 1) % 3)])) + 1];
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  std::vector<HalfEdge> edges(surface.triangles.size() * 3);
+  std::vector<int64_t> fill(start.begin(), start.end() - 1);
   for (size_t t = 0; t < surface.triangles.size(); ++t) {
     const auto& tri = surface.triangles[t];
     for (int k = 0; k < 3; ++k) {
       const int64_t a = tri[size_t(k)], b = tri[size_t((k + 1) % 3)];
-      edges.push_back({std::min(a, b), std::max(a, b), int64_t(t), k});
+      edges[size_t(fill[size_t(std::min(a, b))]++)] = {std::min(a, b), std::max(a, b), int64_t(t), k};
     }
   }
-  std::sort(edges.begin(), edges.end(), [](const HalfEdge& a, const HalfEdge& b) {
-    return std::tie(a.lo, a.hi, a.t, a.k) < std::tie(b.lo, b.hi, b.t, b.k);
-  });
+  for (size_t v = 0; v + 1 < start.size(); ++v)
+    std::sort(edges.begin() + start[v], edges.begin() + start[v + 1],
+              [](const HalfEdge& a, const HalfEdge& b) {
+                return std::tie(a.hi, a.t, a.k) < std::tie(b.hi, b.t, b.k);
+              });
   return edges;
 }
 
@@ -224,7 +232,8 @@ absl::StatusOr<SurfaceAnalysis> AnalyzeSurface(const mesh::PolyData& surface) {
   RETURN_IF_ERROR(WalkEdges(surface, edges, corners, boundary, topo.edges));
   RETURN_IF_ERROR(CheckFans(surface, corners));
   RETURN_IF_ERROR(CheckConnected(surface, out.used_points));
-  const std::vector<std::vector<int64_t>> loops = BoundaryLoops(surface, boundary);
+  out.boundary_loops = BoundaryLoops(surface, boundary);
+  const std::vector<std::vector<int64_t>>& loops = out.boundary_loops;
   topo.boundary_loops = int(loops.size());
   if (loops.empty())
     return absl::InvalidArgumentError(

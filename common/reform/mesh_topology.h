@@ -71,6 +71,8 @@ struct SurfaceAnalysis {
   std::vector<int64_t> compact_index;       // point -> index among used points, or -1
   std::vector<int64_t> used_points;         // compact index -> point
   std::vector<int64_t> boundary_points;     // every boundary point, loop after loop
+  // Each loop's points in order, in the direction its triangles traverse it.
+  std::vector<std::vector<int64_t>> boundary_loops;
   double total_area = 0;                    // of the non-degenerate triangles
 };
 
