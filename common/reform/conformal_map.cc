@@ -1,6 +1,7 @@
 #include "common/reform/conformal_map.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <utility>
 
@@ -16,17 +17,68 @@ namespace {
 
 constexpr size_t kExactPinSearchLimit = 2048;
 
-Eigen::Vector3d Point(const mesh::PolyData& surface, int64_t v) {
-  return surface.points[size_t(v)].cast<double>();
+// What LSCM solves on: the used points (compact indices) plus one virtual point per hole, and
+// the surface's triangles plus a fan closing each hole. Free-boundary LSCM on a surface with
+// holes has near-null modes beyond the similarities (on a tube, exp(+w) and exp(-w) are both
+// conformal onto an annulus, and any mix of them nearly so), which two pins do not remove, and
+// the solve returns a folded mix; closed holes leave the disk, where it does not happen. The
+// fans change nothing for a flat annulus (they are flat too) and keep the map conformal on
+// the real triangles, which are all that MatchArea and the callers look at.
+struct LscmDomain {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<std::array<int64_t, 3>> triangles;
+  std::vector<internal::FlatTriangle> flat;
+  std::vector<int64_t> outer_loop;  // the only boundary left
+};
+
+double LoopLength(const std::vector<Eigen::Vector3d>& points, const std::vector<int64_t>& loop) {
+  double length = 0;
+  for (size_t e = 0; e < loop.size(); ++e)
+    length += (points[size_t(loop[(e + 1) % loop.size()])] - points[size_t(loop[e])]).norm();
+  return length;
 }
 
-// The boundary point farthest from `from` (the first of equals, so the choice is deterministic).
-int64_t Farthest(const mesh::PolyData& surface, const std::vector<int64_t>& candidates,
-                 int64_t from) {
-  int64_t best = candidates.front();
+LscmDomain FillHoles(const mesh::PolyData& surface, const internal::SurfaceAnalysis& a) {
+  LscmDomain d;
+  for (int64_t v : a.used_points) d.points.push_back(surface.points[size_t(v)].cast<double>());
+  d.triangles.reserve(surface.triangles.size());
+  for (const auto& tri : surface.triangles)
+    d.triangles.push_back({a.compact_index[size_t(tri[0])], a.compact_index[size_t(tri[1])],
+                           a.compact_index[size_t(tri[2])]});
+  d.flat = a.triangles;
+  std::vector<std::vector<int64_t>> loops;
+  for (const auto& loop : a.boundary_loops) {
+    loops.emplace_back();
+    for (int64_t v : loop) loops.back().push_back(a.compact_index[size_t(v)]);
+  }
+  // The longest loop stays open (on a disk with holes, the outer one).
+  size_t outer = 0;
+  for (size_t l = 1; l < loops.size(); ++l)
+    if (LoopLength(d.points, loops[l]) > LoopLength(d.points, loops[outer])) outer = l;
+  d.outer_loop = loops[outer];
+  for (size_t l = 0; l < loops.size(); ++l) {
+    if (l == outer) continue;
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (int64_t v : loops[l]) centre += d.points[size_t(v)] / double(loops[l].size());
+    const int64_t c = int64_t(d.points.size());
+    d.points.push_back(centre);
+    // The surface runs each boundary edge a -> b; the fan runs it b -> a.
+    for (size_t e = 0; e < loops[l].size(); ++e) {
+      const int64_t va = loops[l][e], vb = loops[l][(e + 1) % loops[l].size()];
+      d.triangles.push_back({vb, va, c});
+      d.flat.push_back(internal::FlattenTriangle(d.points[size_t(vb)], d.points[size_t(va)], centre,
+                                                 a.min_area, a.spring_weight));
+    }
+  }
+  return d;
+}
+
+// The loop point farthest from `from` (the first of equals, so the choice is deterministic).
+int64_t Farthest(const LscmDomain& d, int64_t from) {
+  int64_t best = d.outer_loop.front();
   double best_d2 = -1;
-  for (int64_t v : candidates) {
-    const double d2 = (Point(surface, v) - Point(surface, from)).squaredNorm();
+  for (int64_t v : d.outer_loop) {
+    const double d2 = (d.points[size_t(v)] - d.points[size_t(from)]).squaredNorm();
     if (d2 > best_d2) {
       best_d2 = d2;
       best = v;
@@ -37,62 +89,59 @@ int64_t Farthest(const mesh::PolyData& surface, const std::vector<int64_t>& cand
 
 // Two boundary points far apart: pinned there, LSCM spreads the layout along the surface's
 // longest extent, which keeps the solve well conditioned.
-std::pair<int64_t, int64_t> ChoosePins(const mesh::PolyData& surface,
-                                       const std::vector<int64_t>& boundary) {
-  std::pair<int64_t, int64_t> pins{boundary.front(), boundary.back()};
-  if (boundary.size() <= kExactPinSearchLimit) {
+std::pair<int64_t, int64_t> ChoosePins(const LscmDomain& d) {
+  const std::vector<int64_t>& loop = d.outer_loop;
+  std::pair<int64_t, int64_t> pins{loop.front(), loop[loop.size() / 2]};
+  const auto dist2 = [&](int64_t u, int64_t v) {
+    return (d.points[size_t(u)] - d.points[size_t(v)]).squaredNorm();
+  };
+  if (loop.size() <= kExactPinSearchLimit) {
     double best_d2 = -1;
-    for (size_t i = 0; i < boundary.size(); ++i)
-      for (size_t j = i + 1; j < boundary.size(); ++j) {
-        const double d2 = (Point(surface, boundary[i]) - Point(surface, boundary[j])).squaredNorm();
-        if (d2 > best_d2) {
-          best_d2 = d2;
-          pins = {boundary[i], boundary[j]};
+    for (size_t i = 0; i < loop.size(); ++i)
+      for (size_t j = i + 1; j < loop.size(); ++j)
+        if (dist2(loop[i], loop[j]) > best_d2) {
+          best_d2 = dist2(loop[i], loop[j]);
+          pins = {loop[i], loop[j]};
         }
-      }
-    return pins;
+  } else {
+    // Repeated farthest-point sweeps until the distance stops growing: a diameter lower bound,
+    // usually exact.
+    pins.first = Farthest(d, loop.front());
+    pins.second = Farthest(d, pins.first);
+    for (int sweep = 0; sweep < 8; ++sweep) {
+      const int64_t next = Farthest(d, pins.second);
+      if (dist2(next, pins.second) <= dist2(pins.first, pins.second)) break;
+      pins = {pins.second, next};
+    }
   }
-  // Repeated farthest-point sweeps until the distance stops growing: a diameter lower bound,
-  // usually exact.
-  pins.first = Farthest(surface, boundary, boundary.front());
-  pins.second = Farthest(surface, boundary, pins.first);
-  for (int sweep = 0; sweep < 8; ++sweep) {
-    const int64_t next = Farthest(surface, boundary, pins.second);
-    if ((Point(surface, next) - Point(surface, pins.second)).squaredNorm() <=
-        (Point(surface, pins.first) - Point(surface, pins.second)).squaredNorm())
-      break;
-    pins = {pins.second, next};
-  }
+  if (pins.first == pins.second) pins.second = pins.first == loop.front() ? loop[1] : loop.front();
   return pins;
 }
 
-// E = 1/2 x^T M x over x = (u_0 .. u_n-1, v_0 .. v_n-1) of the used points. The Dirichlet part
-// puts cot/2 Laplacian weights on each edge, for u and for v. The area part is
-// -1/2 (u_a v_b - u_b v_a) per directed edge a -> b of each triangle; summed with weight 1 over
-// all triangles it cancels on interior edges, leaving the boundary loops alone, where u and v
-// then couple (the factor is ~1/3 smaller than with coupling everywhere). A near-sliver whose
-// cotangents were scaled must scale its area term too (E_D,t >= |A_t| keeps the whole positive
-// semi-definite), and a degenerate triangle has none: then the terms stay per triangle.
-std::vector<Eigen::Triplet<double>> ConformalTriplets(const mesh::PolyData& surface,
-                                                      const internal::SurfaceAnalysis& a) {
-  const int64_t n = int64_t(a.used_points.size());
+// E = 1/2 x^T M x over x = (u_0 .. u_n-1, v_0 .. v_n-1). The Dirichlet part puts cot/2 Laplacian
+// weights on each edge, for u and for v. The area part is -1/2 (u_a v_b - u_b v_a) per directed
+// edge a -> b of each triangle; summed with weight 1 over all triangles it cancels on interior
+// edges, leaving the boundary alone, where u and v then couple (the factor gets a third
+// smaller than with coupling everywhere). A near-sliver whose cotangents were scaled must scale
+// its area term too (E_D,t >= |A_t| keeps the whole positive semi-definite), and a degenerate
+// triangle has none: then the terms stay per triangle.
+std::vector<Eigen::Triplet<double>> ConformalTriplets(const LscmDomain& d) {
+  const int64_t n = int64_t(d.points.size());
   bool unit_weights = true;
-  for (const internal::FlatTriangle& f : a.triangles)
+  for (const internal::FlatTriangle& f : d.flat)
     unit_weights = unit_weights && !f.degenerate && f.cot_scale == 1;
   std::vector<Eigen::Triplet<double>> m;
-  m.reserve(a.triangles.size() * (unit_weights ? 12 : 24));
+  m.reserve(d.triangles.size() * (unit_weights ? 24 : 36));
   auto add_area_edge = [&](int64_t i, int64_t j, double h) {  // -h (u_i v_j - u_j v_i)
     m.emplace_back(i, n + j, -h);
     m.emplace_back(n + j, i, -h);
     m.emplace_back(j, n + i, h);
     m.emplace_back(n + i, j, h);
   };
-  for (size_t t = 0; t < a.triangles.size(); ++t) {
-    const internal::FlatTriangle& f = a.triangles[t];
-    const auto& tri = surface.triangles[t];
+  for (size_t t = 0; t < d.triangles.size(); ++t) {
+    const internal::FlatTriangle& f = d.flat[t];
     for (int k = 0; k < 3; ++k) {
-      const int64_t i = a.compact_index[size_t(tri[size_t((k + 1) % 3)])];
-      const int64_t j = a.compact_index[size_t(tri[size_t((k + 2) % 3)])];
+      const int64_t i = d.triangles[t][size_t((k + 1) % 3)], j = d.triangles[t][size_t((k + 2) % 3)];
       const double w = 0.5 * f.cot[size_t(k)];
       for (int64_t c : {int64_t{0}, n}) {
         m.emplace_back(c + i, c + i, w);
@@ -104,14 +153,12 @@ std::vector<Eigen::Triplet<double>> ConformalTriplets(const mesh::PolyData& surf
     }
   }
   if (unit_weights)
-    for (const std::vector<int64_t>& loop : a.boundary_loops)
-      for (size_t e = 0; e < loop.size(); ++e)
-        add_area_edge(a.compact_index[size_t(loop[e])],
-                      a.compact_index[size_t(loop[(e + 1) % loop.size()])], 0.5);
+    for (size_t e = 0; e < d.outer_loop.size(); ++e)
+      add_area_edge(d.outer_loop[e], d.outer_loop[(e + 1) % d.outer_loop.size()], 0.5);
   return m;
 }
 
-// Scales the layout about its first pin so that its area equals the surface's.
+// Scales the layout about the first pin so that the real triangles' area equals the surface's.
 void MatchArea(const mesh::PolyData& surface, const internal::SurfaceAnalysis& a,
                std::vector<Eigen::Vector2d>& uv) {
   double uv_area = 0;
@@ -134,13 +181,11 @@ namespace internal {
 
 absl::StatusOr<std::vector<Eigen::Vector2d>> ConformalMapOfUsedPoints(
     const mesh::PolyData& surface, const SurfaceAnalysis& analysis) {
-  const int64_t n = int64_t(analysis.used_points.size());
-  auto [p, q] = ChoosePins(surface, analysis.boundary_points);
-  if (p == q) q = p == analysis.boundary_points.front() ? analysis.boundary_points.back()
-                                                         : analysis.boundary_points.front();
-  const int64_t pin_p = analysis.compact_index[size_t(p)], pin_q = analysis.compact_index[size_t(q)];
+  const LscmDomain domain = FillHoles(surface, analysis);
+  const int64_t n = int64_t(domain.points.size());
+  const auto [pin_p, pin_q] = ChoosePins(domain);
   Eigen::VectorXd pinned_value = Eigen::VectorXd::Zero(2 * n);
-  pinned_value(pin_q) = (Point(surface, q) - Point(surface, p)).norm();  // u of q
+  pinned_value(pin_q) = (domain.points[size_t(pin_q)] - domain.points[size_t(pin_p)]).norm();
   // Free variables keep their order; the four pinned ones move to the right-hand side.
   std::vector<int64_t> free_index(size_t(2 * n));
   int64_t num_free = 0;
@@ -150,7 +195,7 @@ absl::StatusOr<std::vector<Eigen::Vector2d>> ConformalMapOfUsedPoints(
   }
   std::vector<Eigen::Triplet<double>> reduced;
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(num_free);
-  for (const Eigen::Triplet<double>& e : ConformalTriplets(surface, analysis)) {
+  for (const Eigen::Triplet<double>& e : ConformalTriplets(domain)) {
     const int64_t r = free_index[size_t(e.row())], c = free_index[size_t(e.col())];
     if (r < 0) continue;
     if (c < 0) {
@@ -168,11 +213,11 @@ absl::StatusOr<std::vector<Eigen::Vector2d>> ConformalMapOfUsedPoints(
   const Eigen::VectorXd x = ldlt.solve(rhs);
   if (ldlt.info() != Eigen::Success || !x.allFinite())
     return absl::InternalError("conformal map: the LSCM solve of surface failed");
-  std::vector<Eigen::Vector2d> uv(static_cast<size_t>(n));
-  for (int64_t v = 0; v < n; ++v)
+  std::vector<Eigen::Vector2d> uv(analysis.used_points.size());  // the virtual points go
+  for (size_t v = 0; v < uv.size(); ++v)
     for (int c = 0; c < 2; ++c) {
-      const int64_t f = free_index[size_t(c * n + v)];
-      uv[size_t(v)](c) = f < 0 ? pinned_value(c * n + v) : x(f);
+      const int64_t x_index = c * n + int64_t(v), f = free_index[size_t(x_index)];
+      uv[v](c) = f < 0 ? pinned_value(x_index) : x(f);
     }
   MatchArea(surface, analysis, uv);
   return uv;

@@ -172,42 +172,40 @@ std::vector<std::vector<int64_t>> BoundaryLoops(const mesh::PolyData& surface,
   return loops;
 }
 
-// Flattens triangle t, or marks it degenerate; `min_area` is the degeneracy threshold.
-internal::FlatTriangle Flatten(const mesh::PolyData& surface, size_t t, double area,
-                               double min_area) {
-  internal::FlatTriangle f;
-  f.area = area;
+}  // namespace
+
+namespace internal {
+
+FlatTriangle FlattenTriangle(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
+                             const Eigen::Vector3d& p2, double min_area, double spring) {
+  FlatTriangle f;
   for (auto& x : f.x) x.setZero();
-  if (!(area > min_area)) {
+  const Eigen::Vector3d e1 = p1 - p0, e2 = p2 - p0;
+  const Eigen::Vector3d normal = e1.cross(e2);
+  f.area = 0.5 * normal.norm();
+  if (!(f.area > min_area)) {
     f.degenerate = true;
+    f.cot = {spring, spring, spring};
     return f;
   }
-  const auto& tri = surface.triangles[t];
-  const Eigen::Vector3d p0 = surface.points[size_t(tri[0])].cast<double>();
-  const Eigen::Vector3d e1 = surface.points[size_t(tri[1])].cast<double>() - p0;
-  const Eigen::Vector3d e2 = surface.points[size_t(tri[2])].cast<double>() - p0;
   const double l1 = e1.norm();
   const Eigen::Vector3d xh = e1 / l1;
-  const Eigen::Vector3d yh = e1.cross(e2).normalized().cross(xh);
+  const Eigen::Vector3d yh = normal.normalized().cross(xh);
   f.x[1] = {l1, 0.0};
   f.x[2] = {e2.dot(xh), e2.dot(yh)};
   double largest = 0;
   for (int k = 0; k < 3; ++k) {
     const Eigen::Vector2d a = f.x[size_t((k + 1) % 3)] - f.x[size_t(k)];
     const Eigen::Vector2d b = f.x[size_t((k + 2) % 3)] - f.x[size_t(k)];
-    f.cot[size_t(k)] = a.dot(b) / (2 * area);  // |a x b| = 2 * area
+    f.cot[size_t(k)] = a.dot(b) / (2 * f.area);  // |a x b| = 2 area
     largest = std::max(largest, std::abs(f.cot[size_t(k)]));
   }
-  if (largest > internal::kMaxCotangent) {
-    f.cot_scale = internal::kMaxCotangent / largest;
+  if (largest > kMaxCotangent) {
+    f.cot_scale = kMaxCotangent / largest;
     for (double& c : f.cot) c *= f.cot_scale;
   }
   return f;
 }
-
-}  // namespace
-
-namespace internal {
 
 absl::StatusOr<SurfaceAnalysis> AnalyzeSurface(const mesh::PolyData& surface) {
   RETURN_IF_ERROR(CheckIndices(surface));
@@ -248,38 +246,31 @@ absl::StatusOr<SurfaceAnalysis> AnalyzeSurface(const mesh::PolyData& surface) {
   for (const auto& loop : loops)
     out.boundary_points.insert(out.boundary_points.end(), loop.begin(), loop.end());
 
-  std::vector<double> areas(surface.triangles.size());
+  const auto point = [&](int64_t v) { return surface.points[size_t(v)].cast<double>(); };
   double area_sum = 0;
-  for (size_t t = 0; t < areas.size(); ++t) {
-    const auto& tri = surface.triangles[t];
-    const Eigen::Vector3d p0 = surface.points[size_t(tri[0])].cast<double>();
-    const Eigen::Vector3d e1 = surface.points[size_t(tri[1])].cast<double>() - p0;
-    const Eigen::Vector3d e2 = surface.points[size_t(tri[2])].cast<double>() - p0;
-    areas[t] = 0.5 * e1.cross(e2).norm();
-    area_sum += areas[t];
-  }
-  const double min_area = kDegenerateAreaFraction * area_sum / double(areas.size());
-  out.triangles.reserve(areas.size());
-  for (size_t t = 0; t < areas.size(); ++t) {
-    out.triangles.push_back(Flatten(surface, t, areas[t], min_area));
-    if (out.triangles.back().degenerate) {
+  for (const auto& tri : surface.triangles)
+    area_sum += 0.5 * (point(tri[1]) - point(tri[0])).cross(point(tri[2]) - point(tri[0])).norm();
+  out.min_area = kDegenerateAreaFraction * area_sum / double(surface.triangles.size());
+  out.triangles.reserve(surface.triangles.size());
+  double cot_sum = 0;
+  for (const auto& tri : surface.triangles) {
+    out.triangles.push_back(FlattenTriangle(point(tri[0]), point(tri[1]), point(tri[2]),
+                                            out.min_area, 0.0));
+    const FlatTriangle& f = out.triangles.back();
+    if (f.degenerate) {
       ++topo.degenerate_triangles;
     } else {
-      out.total_area += areas[t];
+      out.total_area += f.area;
+      for (double c : f.cot) cot_sum += std::abs(c);
     }
   }
-  if (topo.degenerate_triangles == int64_t(areas.size()))
-    return absl::InvalidArgumentError(absl::StrCat(
-        "surface has no triangle with a nonzero area (all ", areas.size(), " are degenerate)"));
-  if (topo.degenerate_triangles > 0) {
-    double cot_sum = 0;
-    for (const FlatTriangle& f : out.triangles)
-      for (double c : f.cot) cot_sum += std::abs(c);
-    const double spring = kDegenerateSpringFraction * cot_sum /
-                          double(3 * (int64_t(areas.size()) - topo.degenerate_triangles));
-    for (FlatTriangle& f : out.triangles)
-      if (f.degenerate) f.cot = {spring, spring, spring};
-  }
+  const int64_t good = int64_t(surface.triangles.size()) - topo.degenerate_triangles;
+  if (good == 0)
+    return absl::InvalidArgumentError(absl::StrCat("surface has no triangle with a nonzero area (all ",
+                                                   surface.triangles.size(), " are degenerate)"));
+  out.spring_weight = kDegenerateSpringFraction * cot_sum / double(3 * good);
+  for (FlatTriangle& f : out.triangles)
+    if (f.degenerate) f.cot = {out.spring_weight, out.spring_weight, out.spring_weight};
   return out;
 }
 

@@ -74,7 +74,13 @@ struct SurfaceAnalysis {
   // Each loop's points in order, in the direction its triangles traverse it.
   std::vector<std::vector<int64_t>> boundary_loops;
   double total_area = 0;                    // of the non-degenerate triangles
+  double min_area = 0;       // below it a triangle is degenerate
+  double spring_weight = 0;  // the cot weight of a degenerate triangle's edges
 };
+
+// Flattens one triangle, or marks it degenerate (area <= min_area) with `spring` weights.
+FlatTriangle FlattenTriangle(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
+                             const Eigen::Vector3d& p2, double min_area, double spring);
 
 absl::StatusOr<SurfaceAnalysis> AnalyzeSurface(const mesh::PolyData& surface);
 

@@ -68,13 +68,13 @@ inline DevelopablePatch ConePatch(int nu, int nv, double beta, double span, doub
   const double delta = 2 * std::asin(std::sin(beta) * std::sin(dphi / 2));
   auto radius = [&](int j) { return r0 + (r1 - r0) * j / (nv - 1); };
   return {Grid(nu, nv,
-               [&](int i, int j) {
+               [&](int i, int j) -> Eigen::Vector3d {
                  const double phi = i * dphi;
                  return Eigen::Vector3d(std::sin(beta) * std::cos(phi), std::sin(beta) * std::sin(phi),
                                         std::cos(beta)) *
                         radius(j);
                }),
-          GridUv(nu, nv, [&](int i, int j) {
+          GridUv(nu, nv, [&](int i, int j) -> Eigen::Vector2d {
             return Eigen::Vector2d(std::cos(i * delta), std::sin(i * delta)) * radius(j);
           })};
 }
