@@ -5,11 +5,10 @@
 // (same index = same path line).
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <span>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "absl/status/statusor.h"
 #include "common/mesh/poly_data.h"
@@ -20,10 +19,10 @@ struct RigidFit2D {
   // A rotation (det +1), or a reflection (det -1) where `reflected`.
   Eigen::Matrix2d rotation = Eigen::Matrix2d::Identity();
   Eigen::Vector2d translation = Eigen::Vector2d::Zero();
-  double rms = 0; // sqrt(mean |rotation m + translation - f|^2) over the used
-                  // pairs; NaN if none
+  double rms = 0;  // sqrt(mean |rotation m + translation - f|^2) over the used
+                   // pairs; NaN if none
   bool reflected = false;
-  int used = 0; // pairs that took part
+  int used = 0;  // pairs that took part
 };
 
 // Least-squares rigid motion x -> rotation x + translation taking `moving` onto
@@ -35,14 +34,12 @@ struct RigidFit2D {
 // allow_reflection both are fitted and the one with the smaller rms returned
 // (ties: the rotation). One pair gives a pure translation, none the identity.
 RigidFit2D FitRigid2D(std::span<const Eigen::Vector2d> moving,
-                      std::span<const Eigen::Vector2d> fixed,
-                      std::span<const uint8_t> use = {},
+                      std::span<const Eigen::Vector2d> fixed, std::span<const uint8_t> use = {},
                       bool allow_reflection = false);
 
 struct StackParams {
-  // Distance between consecutive members (uv units), >= 0. When it and
-  // spacing_per_time are both 0, 0.25 times the largest side of any member's uv
-  // bounding box.
+  // Distance between consecutive members (uv units), >= 0. When it and spacing_per_time are
+  // both 0, 0.25 times the largest side of any placed member's (u', v') bounding box.
   double spacing = 0;
   // If > 0, member n + 1 sits k |t_n+1 - t_n| above member n (|..|: a family
   // traced backwards in time stacks upwards too), and `spacing` is not used.
@@ -54,10 +51,9 @@ struct StackedFamily {
   // of the input, with the in-plane vectors and tensors turned by the member's
   // placement (see StackFamily).
   std::vector<mesh::PolyData> members;
-  std::vector<double> alignment_rms; // member 0: 0
-  std::vector<double> heights;       // z_n
-  std::vector<uint8_t>
-      mirrored; // 1 where the member's layout was mirrored to fit
+  std::vector<double> alignment_rms;  // member 0: 0
+  std::vector<double> heights;        // z_n
+  std::vector<uint8_t> mirrored;      // 1 where the member's layout was mirrored to fit
 };
 
 // Aligns each member n + 1 to the placed member n with FitRigid2D over the
@@ -75,8 +71,7 @@ struct StackedFamily {
 // members' point counts differ ("members[k]"), `times` is neither empty nor one
 // per member (required when spacing_per_time > 0) or not finite, or a spacing
 // is negative or not finite.
-absl::StatusOr<StackedFamily>
-StackFamily(std::span<const mesh::PolyData> flat_members,
-            std::span<const double> times, const StackParams &params);
+absl::StatusOr<StackedFamily> StackFamily(std::span<const mesh::PolyData> flat_members,
+                                          std::span<const double> times, const StackParams& params);
 
-} // namespace clearflow::reform
+}  // namespace clearflow::reform

@@ -12,22 +12,20 @@
 // forward * inverse = I (2x2).
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <span>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "common/mesh/poly_data.h"
 
 namespace clearflow::reform {
 
-using Forward =
-    Eigen::Matrix<double, 2, 3>; // d xbar / d x on the tangent plane
-using Inverse = Eigen::Matrix<double, 3, 2>; // d x / d xbar
+using Forward = Eigen::Matrix<double, 2, 3>;  // d xbar / d x on the tangent plane
+using Inverse = Eigen::Matrix<double, 3, 2>;  // d x / d xbar
 
 struct TriangleMaps {
-  std::vector<Forward> forward; // one per surface.triangles entry
+  std::vector<Forward> forward;  // one per surface.triangles entry
   std::vector<Inverse> inverse;
   // 0 where the triangle is degenerate (area below 1e-12 of its squared longest
   // edge, in 3D or in uv, or a non-finite corner) or names a point without a
@@ -37,7 +35,7 @@ struct TriangleMaps {
 
 // `uv` holds one layout point per surface point; triangles that index past it
 // are invalid.
-TriangleMaps ComputeTriangleMaps(const mesh::PolyData &surface,
+TriangleMaps ComputeTriangleMaps(const mesh::PolyData& surface,
                                  std::span<const Eigen::Vector2d> uv);
 
 // Per-point maps. A vertex's incident triangles lie in different planes on a
@@ -52,22 +50,20 @@ TriangleMaps ComputeTriangleMaps(const mesh::PolyData &surface,
 // unchanged. A point with no valid incident triangle (or a zero vertex normal)
 // gets NaN maps and valid = 0.
 struct PointMaps {
-  std::vector<Forward> forward; // one per surface point
+  std::vector<Forward> forward;  // one per surface point
   std::vector<Inverse> inverse;
   std::vector<uint8_t> valid;
-  std::vector<Eigen::Vector3d> normals; // unit vertex normals (VertexNormals)
+  std::vector<Eigen::Vector3d> normals;  // unit vertex normals (VertexNormals)
 };
 
-PointMaps ComputePointMaps(const mesh::PolyData &surface,
-                           std::span<const Eigen::Vector2d> uv,
-                           const TriangleMaps &triangle_maps);
-PointMaps ComputePointMaps(const mesh::PolyData &surface,
-                           std::span<const Eigen::Vector2d> uv);
+PointMaps ComputePointMaps(const mesh::PolyData& surface, std::span<const Eigen::Vector2d> uv,
+                           const TriangleMaps& triangle_maps);
+PointMaps ComputePointMaps(const mesh::PolyData& surface, std::span<const Eigen::Vector2d> uv);
 
 // Unit vertex normals: the sum of the incident triangles' area vectors (cross
 // products, so the triangles' winding decides the side: consistent winding is
 // assumed), normalised. Degenerate triangles add nothing; a point with no
 // incident area gets NaN.
-std::vector<Eigen::Vector3d> VertexNormals(const mesh::PolyData &surface);
+std::vector<Eigen::Vector3d> VertexNormals(const mesh::PolyData& surface);
 
-} // namespace clearflow::reform
+}  // namespace clearflow::reform

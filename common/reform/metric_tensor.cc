@@ -5,20 +5,17 @@
 
 namespace clearflow::reform {
 
-Eigen::Matrix2d MetricTensor(const Inverse &j_inv) {
-  return j_inv.transpose() * j_inv;
-}
+Eigen::Matrix2d MetricTensor(const Inverse& j_inv) { return j_inv.transpose() * j_inv; }
 
-std::vector<Eigen::Matrix2d> MetricPerPoint(const PointMaps &maps) {
+std::vector<Eigen::Matrix2d> MetricPerPoint(const PointMaps& maps) {
   std::vector<Eigen::Matrix2d> out(maps.inverse.size());
   for (size_t i = 0; i < out.size(); ++i)
     out[i] = maps.valid[i] ? MetricTensor(maps.inverse[i])
-                           : Eigen::Matrix2d::Constant(
-                                 std::numeric_limits<double>::quiet_NaN());
+                           : Eigen::Matrix2d::Constant(std::numeric_limits<double>::quiet_NaN());
   return out;
 }
 
-MetricEigen DecomposeMetric(const Eigen::Matrix2d &g) {
+MetricEigen DecomposeMetric(const Eigen::Matrix2d& g) {
   const double a = g(0, 0), c = g(1, 1), b = 0.5 * (g(0, 1) + g(1, 0));
   const double mean = 0.5 * (a + c);
   // hypot avoids the cancellation of sqrt(mean^2 - det) for nearly isotropic
@@ -38,4 +35,4 @@ MetricEigen DecomposeMetric(const Eigen::Matrix2d &g) {
   return out;
 }
 
-} // namespace clearflow::reform
+}  // namespace clearflow::reform

@@ -1,11 +1,10 @@
 #include "common/reform/point_statistics.h"
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
-
-#include <Eigen/Core>
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
@@ -20,16 +19,14 @@ constexpr std::string_view kMagnitude = "_magnitude";
 
 // How one member's values are read.
 struct ScalarSource {
-  const mesh::DataArray *array = nullptr;
+  const mesh::DataArray* array = nullptr;
   bool magnitude = false;
-  const mesh::DataArray *alive = nullptr;
+  const mesh::DataArray* alive = nullptr;
 
   double Value(size_t i) const {
-    if (alive && alive->values[i * size_t(alive->components)] == 0)
-      return kNaN;
+    if (alive && alive->values[i * size_t(alive->components)] == 0) return kNaN;
     const size_t c = size_t(array->components);
-    if (!magnitude)
-      return array->values[i];
+    if (!magnitude) return array->values[i];
     double sum = 0;
     for (size_t k = 0; k < c; ++k)
       sum += double(array->values[c * i + k]) * array->values[c * i + k];
@@ -37,51 +34,43 @@ struct ScalarSource {
   }
 };
 
-absl::StatusOr<ScalarSource> Resolve(const mesh::PolyData &m, size_t k,
-                                     std::string_view name) {
+absl::StatusOr<ScalarSource> Resolve(const mesh::PolyData& m, size_t k, std::string_view name) {
   const std::string where = absl::StrCat("members[", k, "].point_data");
   ScalarSource out;
   out.alive = m.FindPointArray("alive");
-  if (out.alive &&
-      (out.alive->components < 1 || out.alive->NumTuples() != m.NumPoints()))
-    return status::InvalidField(absl::StrCat(where, "['alive']"),
-                                "must hold one tuple per point");
-  if (const mesh::DataArray *a = m.FindPointArray(name)) {
+  if (out.alive && (out.alive->components < 1 || out.alive->NumTuples() != m.NumPoints()))
+    return status::InvalidField(absl::StrCat(where, "['alive']"), "must hold one tuple per point");
+  if (const mesh::DataArray* a = m.FindPointArray(name)) {
     if (a->components != 1)
       return status::InvalidField(
           absl::StrCat(where, "['", std::string(name), "']"),
-          absl::StrCat("must be a scalar, got ", a->components,
-                       " components (name '", std::string(name),
-                       "_magnitude' for its norm)"));
+          absl::StrCat("must be a scalar, got ", a->components, " components (name '",
+                       std::string(name), "_magnitude' for its norm)"));
     out.array = a;
   } else if (name.size() > kMagnitude.size() && name.ends_with(kMagnitude)) {
-    out.array =
-        m.FindPointArray(name.substr(0, name.size() - kMagnitude.size()));
+    out.array = m.FindPointArray(name.substr(0, name.size() - kMagnitude.size()));
     out.magnitude = true;
   }
   if (!out.array)
-    return absl::NotFoundError(
-        absl::StrCat(where, " has no array '", std::string(name), "'"));
+    return absl::NotFoundError(absl::StrCat(where, " has no array '", std::string(name), "'"));
   if (out.array->components < 1 || out.array->NumTuples() != m.NumPoints())
-    return status::InvalidField(
-        absl::StrCat(where, "['", out.array->name, "']"),
-        "must hold one tuple per point");
+    return status::InvalidField(absl::StrCat(where, "['", out.array->name, "']"),
+                                "must hold one tuple per point");
   return out;
 }
 
 // numpy.quantile's default ("linear"): sorted x, position h = (n - 1) p.
-double Quantile(const std::vector<double> &sorted, double p) {
+double Quantile(const std::vector<double>& sorted, double p) {
   const double h = double(sorted.size() - 1) * p;
   const size_t lo = size_t(std::floor(h));
   const size_t hi = std::min(lo + 1, sorted.size() - 1);
   return sorted[lo] + (h - double(lo)) * (sorted[hi] - sorted[lo]);
 }
 
-} // namespace
+}  // namespace
 
-absl::StatusOr<PointStatistics>
-ComputePointStatistics(std::span<const mesh::PolyData> members,
-                       std::string_view scalar) {
+absl::StatusOr<PointStatistics> ComputePointStatistics(std::span<const mesh::PolyData> members,
+                                                       std::string_view scalar) {
   std::vector<ScalarSource> sources;
   for (size_t k = 0; k < members.size(); ++k) {
     if (members[k].points.size() != members[0].points.size())
@@ -89,36 +78,29 @@ ComputePointStatistics(std::span<const mesh::PolyData> members,
           absl::StrCat("members[", k, "]"),
           absl::StrCat("must have as many points as members[0] (one per path "
                        "line): got ",
-                       members[k].points.size(), ", members[0] has ",
-                       members[0].points.size()));
+                       members[k].points.size(), ", members[0] has ", members[0].points.size()));
     absl::StatusOr<ScalarSource> s = Resolve(members[k], k, scalar);
-    if (!s.ok())
-      return s.status();
+    if (!s.ok()) return s.status();
     sources.push_back(*s);
   }
   const size_t np = members.empty() ? 0 : members[0].points.size();
   PointStatistics out;
-  for (auto *v :
-       {&out.mean, &out.median, &out.variance, &out.q1, &out.q3, &out.iqr})
+  for (auto* v : {&out.mean, &out.median, &out.variance, &out.q1, &out.q3, &out.iqr})
     v->assign(np, kNaN);
   out.count.assign(np, 0);
   std::vector<double> values;
   for (size_t i = 0; i < np; ++i) {
     values.clear();
-    for (const ScalarSource &s : sources)
-      if (const double x = s.Value(i); !std::isnan(x))
-        values.push_back(x);
-    if (values.empty())
-      continue;
+    for (const ScalarSource& s : sources)
+      if (const double x = s.Value(i); !std::isnan(x)) values.push_back(x);
+    if (values.empty()) continue;
     std::sort(values.begin(), values.end());
     const double n = double(values.size());
     double mean = 0;
-    for (double x : values)
-      mean += x;
+    for (double x : values) mean += x;
     mean /= n;
     double var = 0;
-    for (double x : values)
-      var += (x - mean) * (x - mean);
+    for (double x : values) var += (x - mean) * (x - mean);
     out.mean[i] = mean;
     out.variance[i] = var / n;
     out.median[i] = Quantile(values, 0.5);
@@ -130,36 +112,30 @@ ComputePointStatistics(std::span<const mesh::PolyData> members,
   return out;
 }
 
-absl::StatusOr<mesh::PolyData>
-StatisticsGlyphSet(const mesh::PolyData &reference_member,
-                   const PointStatistics &stats, int stride) {
-  if (stride < 1)
-    return status::InvalidField("stride",
-                                absl::StrCat("must be >= 1, got ", stride));
+absl::StatusOr<mesh::PolyData> StatisticsGlyphSet(const mesh::PolyData& reference_member,
+                                                  const PointStatistics& stats, int stride) {
+  if (stride < 1) return status::InvalidField("stride", absl::StrCat("must be >= 1, got ", stride));
   const size_t np = reference_member.points.size();
-  for (const auto *v : {&stats.mean, &stats.median, &stats.variance, &stats.q1,
-                        &stats.q3, &stats.iqr})
+  for (const auto* v :
+       {&stats.mean, &stats.median, &stats.variance, &stats.q1, &stats.q3, &stats.iqr})
     if (v->size() != np)
       return status::InvalidField(
-          "stats", absl::StrCat("must hold one entry per reference point: got ",
-                                v->size(), " for ", np, " points"));
+          "stats", absl::StrCat("must hold one entry per reference point: got ", v->size(), " for ",
+                                np, " points"));
   if (stats.count.size() != np)
-    return status::InvalidField(
-        "stats.count",
-        absl::StrCat("must hold one entry per reference point: got ",
-                     stats.count.size(), " for ", np, " points"));
+    return status::InvalidField("stats.count",
+                                absl::StrCat("must hold one entry per reference point: got ",
+                                             stats.count.size(), " for ", np, " points"));
 
   std::vector<Eigen::Vector3d> normals;
-  const mesh::DataArray *given = reference_member.FindPointArray("normals");
-  if (!given)
-    given = reference_member.FindPointArray("Normals");
+  const mesh::DataArray* given = reference_member.FindPointArray("normals");
+  if (!given) given = reference_member.FindPointArray("Normals");
   if (given && given->components == 3 && given->NumTuples() == int64_t(np)) {
     normals.resize(np);
     for (size_t i = 0; i < np; ++i) {
       const Eigen::Vector3d n(given->values[3 * i], given->values[3 * i + 1],
                               given->values[3 * i + 2]);
-      normals[i] = n.norm() > 0 ? Eigen::Vector3d(n.normalized())
-                                : Eigen::Vector3d::Constant(kNaN);
+      normals[i] = n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::Constant(kNaN);
     }
   } else {
     normals = VertexNormals(reference_member);
@@ -167,11 +143,10 @@ StatisticsGlyphSet(const mesh::PolyData &reference_member,
 
   mesh::PolyData out;
   std::vector<size_t> picked;
-  for (size_t i = 0; i < np; i += size_t(stride))
-    picked.push_back(i);
+  for (size_t i = 0; i < np; i += size_t(stride)) picked.push_back(i);
   const size_t n = picked.size();
-  std::vector<float> mean(n), median(n), variance(n), std_dev(n), q1(n), q3(n),
-      iqr(n), count(n), point_id(n), normal(3 * n);
+  std::vector<float> mean(n), median(n), variance(n), std_dev(n), q1(n), q3(n), iqr(n), count(n),
+      point_id(n), normal(3 * n);
   for (size_t g = 0; g < n; ++g) {
     const size_t i = picked[g];
     out.points.push_back(reference_member.points[i]);
@@ -185,8 +160,7 @@ StatisticsGlyphSet(const mesh::PolyData &reference_member,
     iqr[g] = float(stats.iqr[i]);
     count[g] = float(stats.count[i]);
     point_id[g] = float(i);
-    for (int c = 0; c < 3; ++c)
-      normal[3 * g + size_t(c)] = float(normals[i][c]);
+    for (int c = 0; c < 3; ++c) normal[3 * g + size_t(c)] = float(normals[i][c]);
   }
   out.point_data = {{"mean", 1, std::move(mean)},
                     {"median", 1, std::move(median)},
@@ -201,4 +175,4 @@ StatisticsGlyphSet(const mesh::PolyData &reference_member,
   return out;
 }
 
-} // namespace clearflow::reform
+}  // namespace clearflow::reform

@@ -30,9 +30,8 @@ struct PointStatistics {
 // member has one) is 0: those path lines have ended. Returns INVALID_ARGUMENT
 // if the members' point counts differ ("members[k]") or the array is not a
 // scalar; NOT_FOUND if a member lacks the array.
-absl::StatusOr<PointStatistics>
-ComputePointStatistics(std::span<const mesh::PolyData> members,
-                       std::string_view scalar);
+absl::StatusOr<PointStatistics> ComputePointStatistics(std::span<const mesh::PolyData> members,
+                                                       std::string_view scalar);
 
 // A glyph set for the box plots: one vertex cell per glyph, at every
 // `stride`-th point of `reference_member` (0, stride, 2 stride, ...), with
@@ -43,8 +42,7 @@ ComputePointStatistics(std::span<const mesh::PolyData> members,
 // its triangles (map_jacobian.h's VertexNormals; NaN at a point without
 // triangles). Returns INVALID_ARGUMENT if stride < 1 or `stats` does not hold
 // one entry per point.
-absl::StatusOr<mesh::PolyData>
-StatisticsGlyphSet(const mesh::PolyData &reference_member,
-                   const PointStatistics &stats, int stride);
+absl::StatusOr<mesh::PolyData> StatisticsGlyphSet(const mesh::PolyData& reference_member,
+                                                  const PointStatistics& stats, int stride);
 
-} // namespace clearflow::reform
+}  // namespace clearflow::reform

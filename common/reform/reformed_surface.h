@@ -5,9 +5,8 @@
 // that shows what the layout cannot (the off-surface part).
 #pragma once
 
-#include <span>
-
 #include <Eigen/Core>
+#include <span>
 
 #include "absl/status/statusor.h"
 #include "common/mesh/poly_data.h"
@@ -17,20 +16,19 @@ namespace clearflow::reform {
 
 // ubar = J_fwd u (eq. 3.4). The normal component of u is lost (J_fwd's null
 // space).
-Eigen::Vector2d ReformVector(const Forward &forward, const Eigen::Vector3d &u);
+Eigen::Vector2d ReformVector(const Forward& forward, const Eigen::Vector3d& u);
 // Sbar_ij = (dxbar_i / dx_h) (dx_k / dxbar_j) S_hk = (J_fwd S J_inv)_ij
 // (eq. 3.5). Its trace and eigenvalues are those of P S P on the tangent plane
 // (P = J_inv J_fwd is the orthogonal projector onto it), whatever the
 // distortion of the layout.
-Eigen::Matrix2d ReformMixedTensor(const Forward &forward,
-                                  const Eigen::Matrix3d &s,
-                                  const Inverse &inverse);
+Eigen::Matrix2d ReformMixedTensor(const Forward& forward, const Eigen::Matrix3d& s,
+                                  const Inverse& inverse);
 // |u_tan| / |u| with u_tan = u - (u . n) n, n a unit normal: 1 for a tangent
 // vector, 0 for a normal one. A zero vector gives 1: the reformation loses
 // nothing of it.
-double TangentialRatio(const Eigen::Vector3d &u, const Eigen::Vector3d &normal);
+double TangentialRatio(const Eigen::Vector3d& u, const Eigen::Vector3d& normal);
 // |P S P|_F / |S|_F with P = I - n n^T, the same for tensors (1 for S = 0).
-double TangentialRatio(const Eigen::Matrix3d &s, const Eigen::Vector3d &normal);
+double TangentialRatio(const Eigen::Matrix3d& s, const Eigen::Vector3d& normal);
 
 // The reformed surface of `source` under the layout `uv` (one finite uv per
 // source point): the same points in the same order, at (u, v, 0), with source's
@@ -53,8 +51,7 @@ double TangentialRatio(const Eigen::Matrix3d &s, const Eigen::Vector3d &normal);
 // A derived array replaces a source array of the same name. Returns
 // INVALID_ARGUMENT if uv.size() != the point count, a uv is not finite, or a
 // source point array does not hold one tuple per point.
-absl::StatusOr<mesh::PolyData>
-ReformedSurface(const mesh::PolyData &source,
-                std::span<const Eigen::Vector2d> uv);
+absl::StatusOr<mesh::PolyData> ReformedSurface(const mesh::PolyData& source,
+                                               std::span<const Eigen::Vector2d> uv);
 
-} // namespace clearflow::reform
+}  // namespace clearflow::reform

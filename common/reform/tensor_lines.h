@@ -13,9 +13,8 @@
 // after max_steps.
 #pragma once
 
-#include <span>
-
 #include <Eigen/Core>
+#include <span>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -24,12 +23,10 @@
 namespace clearflow::reform {
 
 struct TensorLineParams {
-  double step_fraction =
-      0.2; // step length, as a fraction of the mean uv edge length, (0, 1]
-  double max_length =
-      0; // uv length per direction from the seed; 0: the uv bounds' diagonal
-  int max_steps = 10000;            // per direction, [1, 1e6]
-  double isotropy_tolerance = 1e-3; // [0, 1)
+  double step_fraction = 0.2;  // step length, as a fraction of the mean uv edge length, (0, 1]
+  double max_length = 0;       // uv length per direction from the seed; 0: the uv bounds' diagonal
+  int max_steps = 10000;       // per direction, [1, 1e6]
+  double isotropy_tolerance = 1e-3;  // [0, 1)
   absl::Status Validate() const;
 };
 
@@ -44,9 +41,9 @@ struct TensorLineParams {
 // `line_id` (0, 1, ... in output order). Returns INVALID_ARGUMENT
 // ("tensor_lines.num_lines", ...) unless num_lines is in [0, 10000], if
 // metric_per_point does not hold one tensor per point, or for invalid params.
-absl::StatusOr<mesh::PolyData>
-MetricTensorLines(const mesh::PolyData &flat_surface,
-                  std::span<const Eigen::Matrix2d> metric_per_point,
-                  int num_lines, const TensorLineParams &params = {});
+absl::StatusOr<mesh::PolyData> MetricTensorLines(const mesh::PolyData& flat_surface,
+                                                 std::span<const Eigen::Matrix2d> metric_per_point,
+                                                 int num_lines,
+                                                 const TensorLineParams& params = {});
 
-} // namespace clearflow::reform
+}  // namespace clearflow::reform
