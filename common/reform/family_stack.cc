@@ -12,12 +12,10 @@ namespace clearflow::reform {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// A reflection must halve the rotation's rms to count as "much better" (see the
-// header).
+// A reflection must halve the rotation's rms to count as "much better" (see the header).
 constexpr double kMirrorGain = 0.5;
-// Below this rms (relative to the layout's size) a rotation fit is exact and is
-// kept, so rounding noise on a degenerate (collinear) member cannot trigger a
-// mirror.
+// Below this rms (relative to the layout's size) a rotation fit is exact and is kept, so rounding
+// noise on a degenerate (collinear) member cannot trigger a mirror.
 constexpr double kExactFit = 1e-9;
 
 RigidFit2D Fit(std::span<const Eigen::Vector2d> moving, std::span<const Eigen::Vector2d> fixed,
@@ -172,8 +170,8 @@ absl::StatusOr<StackedFamily> StackFamily(std::span<const mesh::PolyData> flat_m
   if (flat_members.empty()) return out;
   const double scale = LargestExtent(flat_members);  // for the exact-fit threshold only
 
-  // In the plane first: the default spacing is measured on the aligned members, so it does
-  // not depend on how the layouts happened to be turned.
+  // In the plane first: the default spacing is measured on the aligned members, so it does not
+  // depend on how the layouts happened to be turned.
   std::vector<Eigen::Vector2d> placed = PlanePoints(flat_members[0]);
   std::vector<uint8_t> alive = AliveMask(flat_members[0]);
   for (size_t n = 0; n < flat_members.size(); ++n) {

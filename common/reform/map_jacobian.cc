@@ -1,17 +1,18 @@
 #include "common/reform/map_jacobian.h"
 
-#include <Eigen/Geometry>
-#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
 
 namespace clearflow::reform {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// A triangle whose area is below this fraction of its squared longest edge has
-// no usable plane (3D) or no invertible layout (uv).
+// A triangle whose area is below this fraction of its squared longest edge has no usable plane (3D)
+// or no invertible layout (uv).
 constexpr double kDegenerateArea = 1e-12;
 
 Eigen::Vector3d Point(const mesh::PolyData& s, int64_t i) {
@@ -20,10 +21,9 @@ Eigen::Vector3d Point(const mesh::PolyData& s, int64_t i) {
 
 bool IndexOk(int64_t i, size_t n) { return i >= 0 && size_t(i) < n; }
 
-// The smallest rotation taking unit vector `from` to unit vector `to`
-// (Rodrigues with the unnormalised axis k = from x to, |k| = sin, so R = I +
-// [k]x + [k]x^2 / (1 + cos)). The callers make from . to >= 0, far from the
-// antipodal case where the axis is undefined.
+// The smallest rotation taking unit vector `from` to unit vector `to` (Rodrigues with the
+// unnormalised axis k = from x to, |k| = sin, so R = I + [k]x + [k]x^2 / (1 + cos)). The callers
+// make from . to >= 0, far from the antipodal case where the axis is undefined.
 Eigen::Matrix3d MinimalRotation(const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
   const Eigen::Vector3d k = from.cross(to);
   const double c = from.dot(to);
@@ -106,8 +106,8 @@ PointMaps ComputePointMaps(const mesh::PolyData& surface, std::span<const Eigen:
     for (int64_t i : tri) {
       const Eigen::Vector3d& n = out.normals[size_t(i)];
       if (!n.allFinite()) continue;
-      // A plane has no side: turn the triangle normal towards the vertex normal
-      // so the rotation stays below 90 degrees.
+      // A plane has no side: turn the triangle normal towards the vertex normal so the rotation
+      // stays below 90 degrees.
       const Eigen::Vector3d from = nt_unit.dot(n) >= 0 ? nt_unit : Eigen::Vector3d(-nt_unit);
       sum[size_t(i)] += area * (MinimalRotation(from, n) * triangle_maps.inverse[t]);
       weight[size_t(i)] += area;
@@ -120,8 +120,7 @@ PointMaps ComputePointMaps(const mesh::PolyData& surface, std::span<const Eigen:
     if (!(weight[i] > 0) || i >= uv.size()) continue;
     const Inverse j = sum[i] / weight[i];
     const Eigen::Matrix2d gram = j.transpose() * j;
-    // Opposite triangles (a fold in the layout) can cancel; such a vertex has
-    // no map.
+    // Opposite triangles (a fold in the layout) can cancel; such a vertex has no map.
     if (!(gram.determinant() > kDegenerateArea * gram.trace() * gram.trace())) continue;
     out.inverse[i] = j;
     out.forward[i] = gram.inverse() * j.transpose();

@@ -15,8 +15,8 @@ namespace {
 
 constexpr float kNaNf = std::numeric_limits<float>::quiet_NaN();
 
-// Replaces (or adds) a point array; the values are built first, so no reference
-// into point_data is held across a push_back.
+// Replaces (or adds) a point array; the values are built first, so no reference into point_data is
+// held across a push_back.
 void SetArray(mesh::PolyData& poly, std::string name, int components, std::vector<float> values) {
   std::erase_if(poly.point_data, [&](const mesh::DataArray& a) { return a.name == name; });
   poly.point_data.push_back({std::move(name), components, std::move(values)});

@@ -1,11 +1,12 @@
 #include "common/reform/tensor_lines.h"
 
-#include <Eigen/LU>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
+
+#include <Eigen/LU>
 
 #include "absl/strings/str_cat.h"
 #include "common/reform/metric_tensor.h"
@@ -24,9 +25,8 @@ struct FlatTriangle {
   Eigen::Matrix2d to_bary;  // (b1, b2) = to_bary (p - p0)
 };
 
-// The flat triangles with a usable metric at all three corners, behind a
-// uniform grid of their bounding boxes (about one triangle per cell), so
-// locating a point costs a few tests.
+// The flat triangles with a usable metric at all three corners, behind a uniform grid of their
+// bounding boxes (about one triangle per cell), so locating a point costs a few tests.
 class FlatField {
  public:
   FlatField(const mesh::PolyData& surface, std::span<const Eigen::Matrix2d> metric)
@@ -61,9 +61,8 @@ class FlatField {
   const Eigen::Vector2d& lo() const { return lo_; }
   const Eigen::Vector2d& hi() const { return hi_; }
 
-  // The interpolated metric at p, or false outside the usable triangles. `hint`
-  // is the last triangle found, tried first (consecutive samples of a line
-  // mostly share one).
+  // The interpolated metric at p, or false outside the usable triangles. `hint` is the last
+  // triangle found, tried first (consecutive samples of a line mostly share one).
   bool Sample(const Eigen::Vector2d& p, int& hint, Eigen::Matrix2d* g) const {
     if (hint >= 0 && Interpolate(hint, p, g)) return true;
     if (!(p.x() >= lo_.x() && p.y() >= lo_.y() && p.x() <= hi_.x() && p.y() <= hi_.y()))
@@ -172,8 +171,7 @@ struct HalfLine {
   std::vector<double> lambda0;
 };
 
-// One direction from the seed; `start` is the seed's probe, its dir the
-// direction to go.
+// One direction from the seed; `start` is the seed's probe, its dir the direction to go.
 HalfLine TraceHalf(const FlatField& field, const Eigen::Vector2d& seed, Probe start, int hint,
                    const TensorLineParams& params, double step, double max_length) {
   HalfLine out;

@@ -1,11 +1,12 @@
 #include "common/reform/family_stack.h"
 
-#include <gtest/gtest.h>
-
-#include <Eigen/LU>
 #include <cmath>
 #include <numbers>
 #include <string>
+
+#include <Eigen/LU>
+
+#include <gtest/gtest.h>
 
 #include "tests/unit/reform/map_jacobian_test_meshes.h"
 
@@ -171,6 +172,15 @@ TEST(StackFamily, DeadPathLinesDoNotPullTheFit) {
   m1.point_data.push_back({"alive", 1, alive});
   const std::vector<mesh::PolyData> with_alive = {m0, m1};
   stack = StackFamily(with_alive, {}, {});
+  ASSERT_TRUE(stack.ok());
+  EXPECT_LT(stack->alignment_rms[1], 1e-9);
+
+  // Dead in the earlier member only: the pair is left out all the same.
+  mesh::PolyData dead_before = m0;
+  dead_before.point_data.push_back({"alive", 1, alive});
+  m1.point_data.pop_back();
+  const std::vector<mesh::PolyData> dead_first = {dead_before, m1};
+  stack = StackFamily(dead_first, {}, {});
   ASSERT_TRUE(stack.ok());
   EXPECT_LT(stack->alignment_rms[1], 1e-9);
 }

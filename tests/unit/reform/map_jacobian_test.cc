@@ -1,9 +1,10 @@
 #include "common/reform/map_jacobian.h"
 
-#include <gtest/gtest.h>
+#include <cmath>
 
 #include <Eigen/Geometry>
-#include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "tests/unit/reform/map_jacobian_test_meshes.h"
 

@@ -3,10 +3,11 @@
 // stored mesh is the analytic one and "isometric" holds to rounding of doubles.
 #pragma once
 
-#include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "common/mesh/poly_data.h"
 

@@ -1,9 +1,9 @@
 #include "common/reform/metric_tensor.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <numbers>
+
+#include <gtest/gtest.h>
 
 #include "tests/unit/reform/map_jacobian_test_meshes.h"
 
@@ -25,6 +25,9 @@ TEST(DecomposeMetric, SortsEigenvaluesAndFixesTheEigenvectorSign) {
   EXPECT_DOUBLE_EQ(d.e0.y(), 1);  // vertical: (0, +1), not (0, -1)
   EXPECT_NEAR(d.e1.x(), -1, 1e-15);
   EXPECT_DOUBLE_EQ(d.area_change, 2);
+  Eigen::Matrix2d negative_zero;
+  negative_zero << 1, -0.0, -0.0, 4;  // as a product of maps can give
+  EXPECT_DOUBLE_EQ(DecomposeMetric(negative_zero).e0.y(), 1);
 
   for (double deg : {-80.0, -30.0, 0.0, 25.0, 60.0, 89.0}) {
     const Eigen::Matrix2d r = Rotation(deg);

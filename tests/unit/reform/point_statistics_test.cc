@@ -1,10 +1,10 @@
 #include "common/reform/point_statistics.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <limits>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "tests/unit/reform/map_jacobian_test_meshes.h"
 

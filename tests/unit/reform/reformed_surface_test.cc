@@ -1,13 +1,14 @@
 #include "common/reform/reformed_surface.h"
 
-#include <gtest/gtest.h>
-
-#include <Eigen/Eigenvalues>
-#include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <string>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+
+#include <gtest/gtest.h>
 
 #include "tests/unit/reform/map_jacobian_test_meshes.h"
 
