@@ -34,6 +34,7 @@ add_library(clearflow_server_core STATIC
   service/render_handler.cc
   service/scene_builder.cc
   service/glyph_scene.cc
+  service/box_plot_scene.cc
   service/serve.cc
   service/session_handlers.cc
   service/status_convert.cc
@@ -48,7 +49,7 @@ target_link_libraries(clearflow_server_core PUBLIC clearflow::field clearflow::i
                       clearflow::analytic clearflow::integrate clearflow::surface clearflow::visibility clearflow::glyphs clearflow::reform clearflow::render clearflow::proto
                       clearflow::request_checks
                       nlohmann_json::nlohmann_json Boost::headers Threads::Threads
-                      PRIVATE clearflow::warnings OpenMP::OpenMP_CXX)
+                      PRIVATE clearflow::warnings)
 
 add_executable(clearflow-server main.cc)
 target_link_libraries(clearflow-server PRIVATE clearflow::server_core gRPC::grpc++_reflection

@@ -11,6 +11,7 @@
 #include "common/io/vtp_writer.h"
 #include "common/reform/arap_reformation.h"
 #include "common/reform/distortion.h"
+#include "common/reform/family_reformation.h"
 #include "common/reform/family_stack.h"
 #include "common/reform/point_statistics.h"
 #include "common/reform/reformed_surface.h"
@@ -76,31 +77,31 @@ double SurfaceTime(const mesh::PolyData& surface) {
   return NAN;
 }
 
-// What one reformation gives: the layout, its figures and the flat surface with its arrays.
-struct ReformedObject {
-  reform::Reformation reformation;
-  reform::DistortionFigures distortion;
-  mesh::PolyData flat;
-};
-
-// Errors carry `field` (the request field that named the surface).
-absl::StatusOr<ReformedObject> ReformObject(const mesh::PolyData& surface,
-                                            const reform::ReformParams& params,
-                                            const std::string& field) {
+// One surface's reformation; errors carry `field` (the request field that named it).
+absl::StatusOr<reform::SurfaceReformation> ReformObject(const mesh::PolyData& surface,
+                                                        const reform::ReformParams& params,
+                                                        const std::string& field) {
   if (surface.triangles.empty())
     return status::InvalidField(field, "has no triangles: only a surface can be reformed");
-  auto reformation = reform::ReformPlanar(surface, params);
-  if (!reformation.ok()) {
-    const std::string message(reformation.status().message());
-    if (reformation.status().code() == absl::StatusCode::kInvalidArgument)
-      return status::InvalidField(field, message, absl::StrCat(field, ": ", message));
-    return absl::Status(reformation.status().code(), absl::StrCat(field, ": ", message));
-  }
-  ReformedObject out;
-  out.reformation = std::move(*reformation);
-  out.distortion = reform::MeasureDistortion(surface, out.reformation.uv);
-  ASSIGN_OR_RETURN(out.flat, reform::ReformedSurface(surface, out.reformation.uv));
-  return out;
+  auto r = reform::ReformWithFigures(surface, params);
+  if (r.ok()) return r;
+  const std::string message(r.status().message());
+  if (r.status().code() == absl::StatusCode::kInvalidArgument)
+    return status::InvalidField(field, message, absl::StrCat(field, ": ", message));
+  return absl::Status(r.status().code(), absl::StrCat(field, ": ", message));
+}
+
+// common/reform names a family's members "members[k]"; the request calls them objects[k].
+absl::Status AsObjectsField(const absl::Status& s) {
+  const absl::string_view message = s.message();
+  const size_t close = message.find(']');
+  if (s.code() != absl::StatusCode::kInvalidArgument || !absl::StartsWith(message, "members[") ||
+      close == absl::string_view::npos)
+    return s;
+  const std::string field = absl::StrCat("objects", message.substr(7, close - 6));
+  absl::string_view rest = message.substr(close + 1);
+  if (absl::StartsWith(rest, ": ")) rest.remove_prefix(2);
+  return status::InvalidField(field, std::string(rest), absl::StrCat(field, ": ", rest));
 }
 
 // The per-point metric tensor of a reformed surface from its arrays (metric_tensor.h).
@@ -133,8 +134,10 @@ absl::StatusOr<std::vector<std::shared_ptr<const SessionObject>>> ResolveMembers
   if (names.size() == 1 && absl::StrContains(names[0], "/families/")) {
     const std::string session(SessionOfName(names[0]));
     ASSIGN_OR_RETURN(auto all, sessions.ListObjects(session));
+    // The members themselves, not what was derived from them ({member}/reformed, ...).
     for (auto& o : all)
-      if (o->family == names[0]) members.push_back(o);
+      if (o->family == names[0] && o->name == absl::StrCat(session, "/objects/", o->ordinal))
+        members.push_back(o);
     if (members.empty())
       return status::InvalidField("objects[0]", absl::StrCat("family '", names[0],
                                                              "' has no members in its session"));
@@ -171,42 +174,6 @@ absl::Status CheckCorresponding(const std::vector<std::shared_ptr<const SessionO
   return absl::OkStatus();
 }
 
-// Every placed member in one mesh (vertex k of member m is m * n + k), with the point arrays
-// all members have and `member` (0, 1, ...) and `member_time`.
-mesh::PolyData StackMesh(const std::vector<mesh::PolyData>& placed,
-                         const std::vector<double>& times) {
-  mesh::PolyData stack;
-  if (placed.empty()) return stack;
-  const size_t n = placed[0].points.size();
-  for (const mesh::PolyData& m : placed) {
-    const int64_t base = int64_t(stack.points.size());
-    stack.points.insert(stack.points.end(), m.points.begin(), m.points.end());
-    for (const auto& t : m.triangles) stack.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
-  }
-  for (const mesh::DataArray& a : placed[0].point_data) {
-    bool everywhere = true;
-    for (const mesh::PolyData& m : placed) {
-      const mesh::DataArray* b = m.FindPointArray(a.name);
-      everywhere = everywhere && b && b->components == a.components && b->NumTuples() == int64_t(n);
-    }
-    if (!everywhere) continue;
-    mesh::DataArray out{a.name, a.components, {}};
-    for (const mesh::PolyData& m : placed) {
-      const mesh::DataArray* b = m.FindPointArray(a.name);
-      out.values.insert(out.values.end(), b->values.begin(), b->values.end());
-    }
-    stack.point_data.push_back(std::move(out));
-  }
-  mesh::DataArray member{"member", 1, {}}, member_time{"member_time", 1, {}};
-  for (size_t m = 0; m < placed.size(); ++m) {
-    member.values.insert(member.values.end(), n, float(m));
-    member_time.values.insert(member_time.values.end(), n, float(times[m]));
-  }
-  stack.point_data.push_back(std::move(member));
-  stack.point_data.push_back(std::move(member_time));
-  return stack;
-}
-
 struct StatisticsResult {
   mesh::PolyData glyphs;
   double mean_variance = 0, mean_iqr = 0;
@@ -225,7 +192,9 @@ absl::StatusOr<StatisticsResult> FamilyStatistics(
   auto stats = reform::ComputePointStatistics(surfaces, statistic);
   if (!stats.ok()) {
     const std::string message(stats.status().message());
-    if (stats.status().code() == absl::StatusCode::kInvalidArgument)
+    // A member without the array is the request's mistake (a name the family lacks).
+    if (stats.status().code() == absl::StatusCode::kInvalidArgument ||
+        stats.status().code() == absl::StatusCode::kNotFound)
       return status::InvalidField("statistic", message, absl::StrCat("statistic: ", message));
     return stats.status();
   }
@@ -266,7 +235,7 @@ grpc::Status ClearFlowServiceImpl::ReformSurface(grpc::ServerContext* context,
                  ASSIGN_OR_RETURN(auto source,
                                   status::NameField(sessions_.GetObject(request->object()),
                                                     "object"));
-                 ASSIGN_OR_RETURN(ReformedObject r,
+                 ASSIGN_OR_RETURN(reform::SurfaceReformation r,
                                   ReformObject(source->geometry, params, "object"));
                  response->set_iterations(uint32_t(r.reformation.iterations));
                  response->set_converged(r.reformation.converged);
@@ -276,23 +245,27 @@ grpc::Status ClearFlowServiceImpl::ReformSurface(grpc::ServerContext* context,
                  response->set_factorization_seconds(r.reformation.seconds_factorization);
                  response->set_iteration_seconds(r.reformation.seconds_iterations);
                  response->set_boundary_loops(uint64_t(r.reformation.topology.boundary_loops));
+                 std::optional<mesh::PolyData> lines;
                  if (request->tensor_lines() > 0) {
-                   auto lines = reform::MetricTensorLines(r.flat, MetricOf(r.flat),
-                                                          int(request->tensor_lines()));
-                   if (!lines.ok()) return status::NameField(lines.status(), "tensor_lines");
-                   if (!request->omit_geometry())
-                     response->set_tensor_lines_vtp(io::VtpBytes(*lines));
-                   ASSIGN_OR_RETURN(std::string name,
-                                    sessions_.AddDerivedObject(source->name, "tensor_lines",
-                                                               "tensor_lines", source->dataset,
-                                                               std::move(*lines)));
-                   response->set_tensor_lines(name);
+                   auto traced = reform::MetricTensorLines(r.flat, MetricOf(r.flat),
+                                                           int(request->tensor_lines()));
+                   if (!traced.ok()) return status::NameField(traced.status(), "tensor_lines");
+                   lines = std::move(*traced);
                  }
                  if (!request->omit_geometry()) response->set_vtp(io::VtpBytes(r.flat));
                  ASSIGN_OR_RETURN(std::string name,
                                   sessions_.AddDerivedObject(source->name, "reformed",
                                                              "reformed_surface", source->dataset,
                                                              std::move(r.flat)));
+                 if (lines) {
+                   if (!request->omit_geometry())
+                     response->set_tensor_lines_vtp(io::VtpBytes(*lines));
+                   ASSIGN_OR_RETURN(std::string lines_name,
+                                    sessions_.AddDerivedObject(source->name, "tensor_lines",
+                                                               "tensor_lines", source->dataset,
+                                                               std::move(*lines)));
+                   response->set_tensor_lines(lines_name);
+                 }
                  response->set_object(name);
                  response->set_compute_seconds(SecondsSince(start));
                  return absl::OkStatus();
@@ -328,45 +301,38 @@ grpc::Status ClearFlowServiceImpl::ReformFamily(grpc::ServerContext* context,
       return status::InvalidField("reference", absl::StrCat("must be below the ", members.size(),
                                                             " members, got ",
                                                             request->reference()));
-    // One member per thread (each solve on one core): a family is many small surfaces.
-    params.num_threads = 1;
-    std::vector<absl::StatusOr<ReformedObject>> reformed(members.size(),
-                                                         absl::UnknownError("not run"));
-#pragma omp parallel for schedule(dynamic, 1)
     for (size_t k = 0; k < members.size(); ++k)
-      reformed[k] = ReformObject(members[k]->geometry, params, absl::StrCat("objects[", k, "]"));
-    std::vector<mesh::PolyData> flats;
+      if (members[k]->geometry.triangles.empty())
+        return status::InvalidField(absl::StrCat("objects[", k, "]"),
+                                    "has no triangles: only a surface can be reformed");
+    std::vector<const mesh::PolyData*> surfaces;
     std::vector<double> times;
-    for (size_t k = 0; k < members.size(); ++k) {
-      if (!reformed[k].ok()) return reformed[k].status();
-      flats.push_back(reformed[k]->flat);
-      times.push_back(SurfaceTime(members[k]->geometry));
+    for (const auto& m : members) {
+      surfaces.push_back(&m->geometry);
+      times.push_back(SurfaceTime(m->geometry));
     }
-    // Without times (imported members) the stack spaces them by index.
-    for (size_t k = 0; k < times.size(); ++k)
-      if (!std::isfinite(times[k])) times[k] = double(k);
-    auto stacked = reform::StackFamily(flats, times, stack_params);
-    if (!stacked.ok()) return status::NameField(stacked.status(), "objects");
+    auto family = reform::ReformFamilyMembers(surfaces, times, params, stack_params);
+    if (!family.ok()) return AsObjectsField(family.status());
     for (size_t k = 0; k < members.size(); ++k) {
+      reform::SurfaceReformation& r = family->members[k];
       v1::ReformedMember* m = response->add_members();
       m->set_source(members[k]->name);
-      m->set_time(SurfaceTime(members[k]->geometry));
-      m->set_iterations(uint32_t(reformed[k]->reformation.iterations));
-      ToProto(reformed[k]->distortion, m->mutable_distortion());
-      m->set_alignment_rms(stacked->alignment_rms[k]);
-      m->set_height(stacked->heights[k]);
-      if (!request->omit_geometry()) m->set_vtp(io::VtpBytes(flats[k]));
+      m->set_time(times[k]);
+      m->set_iterations(uint32_t(r.reformation.iterations));
+      ToProto(r.distortion, m->mutable_distortion());
+      m->set_alignment_rms(family->stacked.alignment_rms[k]);
+      m->set_height(family->stacked.heights[k]);
+      if (!request->omit_geometry()) m->set_vtp(io::VtpBytes(r.flat));
       ASSIGN_OR_RETURN(std::string name,
                        sessions_.AddDerivedObject(members[k]->name, "reformed",
                                                   "reformed_surface", members[k]->dataset,
-                                                  std::move(flats[k]), members[k]->family));
+                                                  std::move(r.flat), members[k]->family));
       m->set_object(name);
     }
-    mesh::PolyData stack = StackMesh(stacked->members, times);
-    if (!request->omit_geometry()) response->set_stack_vtp(io::VtpBytes(stack));
+    if (!request->omit_geometry()) response->set_stack_vtp(io::VtpBytes(family->stack));
     ASSIGN_OR_RETURN(std::string stack_name,
                      sessions_.AddDerivedObject(members[0]->name, "stack", "stack",
-                                                members[0]->dataset, std::move(stack),
+                                                members[0]->dataset, std::move(family->stack),
                                                 members[0]->family));
     response->set_stack(stack_name);
     response->set_family(members[0]->family);

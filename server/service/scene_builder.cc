@@ -13,6 +13,7 @@
 #include "common/view/line_widths.h"
 #include "common/glyphs/glyph_poly_data.h"
 #include "server/render/renderer.h"
+#include "server/service/box_plot_scene.h"
 #include "server/service/glyph_scene.h"
 
 namespace clearflow::server {
@@ -159,6 +160,11 @@ absl::StatusOr<render::Scene> BuildScene(SessionStore& sessions, const std::stri
       // Glyphs draw with their own kinds, scales and per-attribute colour maps (glyph_scene.h).
       ASSIGN_OR_RETURN(const std::vector<glyphs::Glyph> glyph_list, glyphs::GlyphsFromPolyData(g));
       AddGlyphSets(glyph_list, object.name, {float(opacity), item.legend(), false}, scene);
+      continue;
+    }
+    if (object.kind == "statistics") {
+      // Box plots of per-point family statistics (box_plot_scene.h).
+      RETURN_IF_ERROR(AddBoxPlots(g, object.name, float(opacity), item.legend(), scene_size, scene));
       continue;
     }
     if (!g.triangles.empty()) {

@@ -71,6 +71,39 @@ class FamilyTest(unittest.TestCase):
             for m in sl.members + tl.members + ss.members:
                 self.assertIn(m.object, names)
 
+    def test_reform_a_family_of_time_surfaces(self):
+        """Session.reform / reform_family: time surfaces with a sampled attribute and a family
+        name; every member laid flat (a vertical strip is developable: nearly isometric),
+        stacked and summarized; the JSON-shaped results of the CLI."""
+        with self.client.session() as s:
+            fam = s.time_surfaces(GYRE, (0.3, 0.2, 0.002), (1.2, 0.5, 0), (0, 0, 0.016),
+                                  TimeRange(0, 3, 4), res=(30, 5), step=0.05,
+                                  attributes=["vorticity"])
+            self.assertTrue(fam.family.startswith(s.name + "/families/"))
+            objects = {o.name: o for o in s.objects()}
+            for m in fam.members:
+                self.assertEqual(objects[m.object].family, fam.family)
+                self.assertIn("vorticity", objects[m.object].point_arrays)
+            flat = s.reform(fam.members[-1].object, tensor_lines=10)
+            self.assertEqual(flat.object, fam.members[-1].object + "/reformed")
+            self.assertLess(flat.area_symmetric["mean"], 1.02)
+            self.assertEqual(flat.flips, 0)
+            self.assertEqual(set(flat.to_dict()), {"object", "iterations", "converged", "seconds",
+                                                   "energy", "area_ratio", "area_symmetric",
+                                                   "conformal", "flips", "tensor_lines"})
+            r = s.reform_family(fam.family, statistic="vorticity_magnitude", reference=1,
+                                spacing=0.3)
+            self.assertEqual([m.source for m in r.members], [m.object for m in fam.members])
+            self.assertEqual(r.members[0].alignment_rms, 0.0)
+            for k, m in enumerate(r.members):
+                self.assertAlmostEqual(m.height, 0.3 * k, places=9)
+            self.assertEqual(r.statistics, fam.members[1].object + "/statistics")
+            self.assertEqual(set(r.to_dict()), {"members", "stack", "statistics", "seconds"})
+            with self.assertRaises(clearflow.ClearFlowError) as e:
+                s.reform_family([fam.members[0].object, fam.members[1].object],
+                                statistic="vorticity_magnitude", reference=5)
+            self.assertEqual(e.exception.fields, ["reference"])
+
     def test_bad_times_name_the_field(self):
         with self.assertRaises(clearflow.ClearFlowError) as e:
             self.client.timelines(GYRE, (0.1, 0.5, 0.01), (1.9, 0.5, 0.01), [2, 1])

@@ -103,7 +103,7 @@ TEST_F(ReformE2eTest, FamilyIsReformedStackedAndSummarized) {
   std::vector<std::string> args = {"reform-family"};
   for (const json& m : fam.at("members")) args.push_back(m.at("object"));
   const std::string dir = Path("family");
-  for (const std::string a : {"--session", s, "--statistic", "vorticity_magnitude", "--reference", "0",
+  for (const std::string& a : std::vector<std::string>{"--session", s, "--statistic", "vorticity_magnitude", "--reference", "0",
                               "--out-dir", dir, "--opacity-by", "vorticity_magnitude:0=0.1,3=0.9"})
     args.push_back(a);
   const json r = CliJson(args);
@@ -117,7 +117,9 @@ TEST_F(ReformE2eTest, FamilyIsReformedStackedAndSummarized) {
     EXPECT_EQ(m.at("object"), m.at("source").get<std::string>() + "/reformed");
     // Vertical strips are developable: nearly isometric layouts.
     EXPECT_LT(m.at("area_symmetric_mean").get<double>(), 1.02) << k;
-    if (k == 0) EXPECT_EQ(m.at("alignment_rms").get<double>(), 0.0);
+    if (k == 0) {
+      EXPECT_EQ(m.at("alignment_rms").get<double>(), 0.0);
+    }
     EXPECT_TRUE(std::isfinite(m.at("alignment_rms").get<double>()));
   }
   EXPECT_EQ(r.at("stack"), fam.at("members")[0].at("object").get<std::string>() + "/stack");

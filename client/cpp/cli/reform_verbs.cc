@@ -124,7 +124,8 @@ int RunReform(CliContext& c, const ReformOptions& o) {
              {"converged", r->converged()},
              {"seconds", r->compute_seconds()},
              {"energy", r->energy()}};
-    for (auto& [key, value] : DistortionJson(r->distortion()).items()) out[key] = value;
+    const json distortion = DistortionJson(r->distortion());
+    for (const auto& [key, value] : distortion.items()) out[key] = value;
     out["tensor_lines"] = r->tensor_lines().empty() ? json(nullptr) : json(r->tensor_lines());
     out["boundary_loops"] = r->boundary_loops();
     out["stage_seconds"] = {{"conformal", r->conformal_seconds()},

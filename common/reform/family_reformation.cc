@@ -1,0 +1,101 @@
+#include "common/reform/family_reformation.h"
+
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+#include "common/reform/reformed_surface.h"
+
+namespace clearflow::reform {
+namespace {
+
+mesh::PolyData StackMesh(const std::vector<mesh::PolyData>& placed, std::span<const double> times) {
+  mesh::PolyData stack;
+  if (placed.empty()) return stack;
+  const size_t n = placed[0].points.size();
+  stack.points.reserve(n * placed.size());
+  for (const mesh::PolyData& m : placed) {
+    const int64_t base = int64_t(stack.points.size());
+    stack.points.insert(stack.points.end(), m.points.begin(), m.points.end());
+    for (const auto& t : m.triangles)
+      stack.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  }
+  for (const mesh::DataArray& a : placed[0].point_data) {
+    bool everywhere = true;
+    for (const mesh::PolyData& m : placed) {
+      const mesh::DataArray* b = m.FindPointArray(a.name);
+      everywhere = everywhere && b && b->components == a.components && b->NumTuples() == int64_t(n);
+    }
+    if (!everywhere) continue;
+    mesh::DataArray out{a.name, a.components, {}};
+    out.values.reserve(a.values.size() * placed.size());
+    for (const mesh::PolyData& m : placed) {
+      const mesh::DataArray* b = m.FindPointArray(a.name);
+      out.values.insert(out.values.end(), b->values.begin(), b->values.end());
+    }
+    stack.point_data.push_back(std::move(out));
+  }
+  mesh::DataArray member{"member", 1, {}}, member_time{"member_time", 1, {}};
+  for (size_t m = 0; m < placed.size(); ++m) {
+    member.values.insert(member.values.end(), n, float(m));
+    member_time.values.insert(member_time.values.end(), n, float(times[m]));
+  }
+  stack.point_data.push_back(std::move(member));
+  stack.point_data.push_back(std::move(member_time));
+  return stack;
+}
+
+}  // namespace
+
+absl::StatusOr<SurfaceReformation> ReformWithFigures(const mesh::PolyData& surface,
+                                                     const ReformParams& params) {
+  SurfaceReformation out;
+  auto reformation = ReformPlanar(surface, params);
+  if (!reformation.ok()) return reformation.status();
+  out.reformation = std::move(*reformation);
+  out.distortion = MeasureDistortion(surface, out.reformation.uv);
+  auto flat = ReformedSurface(surface, out.reformation.uv);
+  if (!flat.ok()) return flat.status();
+  out.flat = std::move(*flat);
+  return out;
+}
+
+absl::StatusOr<FamilyReformation> ReformFamilyMembers(std::span<const mesh::PolyData* const> members,
+                                                      std::span<const double> times,
+                                                      const ReformParams& params,
+                                                      const StackParams& stack) {
+  if (members.empty()) return absl::InvalidArgumentError("members: a family needs one or more");
+  if (times.size() != members.size())
+    return absl::InvalidArgumentError(absl::StrCat("times: ", times.size(), " for ",
+                                                   members.size(), " members"));
+  for (size_t k = 1; k < members.size(); ++k)
+    if (members[k]->points.size() != members[0]->points.size())
+      return absl::InvalidArgumentError(absl::StrCat(
+          "members[", k, "] has ", members[k]->points.size(), " points, members[0] ",
+          members[0]->points.size(), ": a family's members share their vertices"));
+  ReformParams one = params;
+  one.num_threads = 1;
+  std::vector<absl::StatusOr<SurfaceReformation>> done(members.size(),
+                                                       absl::UnknownError("not run"));
+#pragma omp parallel for schedule(dynamic, 1)
+  for (size_t k = 0; k < members.size(); ++k) done[k] = ReformWithFigures(*members[k], one);
+  FamilyReformation out;
+  std::vector<mesh::PolyData> flats;
+  for (size_t k = 0; k < members.size(); ++k) {
+    if (!done[k].ok())
+      return absl::Status(done[k].status().code(),
+                          absl::StrCat("members[", k, "]: ", done[k].status().message()));
+    out.members.push_back(std::move(*done[k]));
+  }
+  std::vector<double> stack_times(times.begin(), times.end());
+  for (size_t k = 0; k < stack_times.size(); ++k)
+    if (!std::isfinite(stack_times[k])) stack_times[k] = double(k);
+  flats.reserve(members.size());
+  for (const SurfaceReformation& m : out.members) flats.push_back(m.flat);
+  auto stacked = StackFamily(flats, stack_times, stack);
+  if (!stacked.ok()) return stacked.status();
+  out.stacked = std::move(*stacked);
+  out.stack = StackMesh(out.stacked.members, stack_times);
+  return out;
+}
+
+}  // namespace clearflow::reform
