@@ -162,9 +162,9 @@ for m in f["members"]:
           f" {m['area_symmetric_mean']:.4f}, alignment RMS {m['alignment_rms']:.4f}")
 PY
   cf render --session "$session" --item "$last/reformed:metric_area:RdBu" --item "$last/tensor_lines:sqrt_eigenvalue:YlOrRd" \
-     --legend --azimuth -90 --elevation 89.9 --out "$out/reform_metric.png" | sed 's/^/  /'
+     --legend --azimuth -90 --elevation 89.9 --ortho --out "$out/reform_metric.png" | sed 's/^/  /'
   cf render --session "$session" --item "$last/reformed:velocity_tangential_ratio:Greens" --legend \
-     --azimuth -90 --elevation 89.9 --out "$out/reform_tangential_ratio.png" | sed 's/^/  /'
+     --azimuth -90 --elevation 89.9 --ortho --out "$out/reform_tangential_ratio.png" | sed 's/^/  /'
   cf render --session "$session" --item "$last:vorticity_magnitude:Purples" --legend \
      --azimuth 35 --elevation 30 --out "$out/reform_source.png" | sed 's/^/  /'
 } >>"$summary" || echo "  (reformation pictures unavailable: see $out/server.log)" >>"$summary"
