@@ -198,7 +198,11 @@ absl::Status ReformParams::Validate() const {
 absl::StatusOr<Reformation> ReformPlanar(const mesh::PolyData& surface,
                                          const ReformParams& params) {
   RETURN_IF_ERROR(params.Validate());
-  const int threads = params.num_threads > 0 ? params.num_threads : omp_get_max_threads();
+  const int threads =
+      params.num_threads > 0
+          ? params.num_threads
+          : int(std::clamp<int64_t>(int64_t(surface.triangles.size()) / kTrianglesPerThread, 1,
+                                    omp_get_max_threads()));
   Reformation out;
   Clock::time_point start = Clock::now();
   ASSIGN_OR_RETURN(internal::SurfaceAnalysis analysis, internal::AnalyzeSurface(surface));

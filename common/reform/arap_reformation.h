@@ -22,10 +22,15 @@ struct ReformParams {
   // Also stops once E is below kIsometryEnergyFraction of the surface area: a developable
   // surface has then been unrolled to rounding and further iterations only stir the noise.
   double tolerance = 1e-6;
-  int num_threads = 0;  // local steps and right-hand sides; 0 = OpenMP's default
+  // Threads of the local steps and right-hand sides. 0: OpenMP's default, but at most one per
+  // kTrianglesPerThread triangles (below that an iteration's fork and join cost more than
+  // they save, and far more on a loaded machine, where a waiting thread spins).
+  int num_threads = 0;
   // InvalidArgument naming the field and its limit.
   absl::Status Validate() const;
 };
+
+inline constexpr int64_t kTrianglesPerThread = 50000;
 
 // An energy this small per unit area means singular values within ~1e-6 of 1 (float input
 // coordinates alone leave ~1e-14).
