@@ -111,20 +111,22 @@ void Run(const std::string& path, int repeats, int threads) {
     vs_ideal = b;
   }
   const std::string name = Stem(path);
-  std::printf("| %s | %lld / %zu | %d%s | %.4f | %.3f | %.3f | %.3f | %.4f / %.4f / %.4f | "
-              "%.4f / %.4f | %.4f / %.4f | %lld | %.4g | %s |\n",
-              name.c_str(), (long long)surface.NumPoints(), surface.triangles.size(),
-              r.iterations, r.converged ? "" : " (cap)", Median(iterate) / r.iterations,
-              Median(total), Median(conformal), Median(factor), d.area_ratio_mean,
-              d.area_ratio_min, d.area_ratio_max, d.area_symmetric_mean, d.area_symmetric_max,
-              d.conformal_mean, d.conformal_max, (long long)d.flips, r.energy, vs_ideal.c_str());
-  std::printf("RESULT mesh=%s threads=%d total_s=%.6f conformal_s=%.6f factor_s=%.6f "
-              "iterations_s=%.6f iterations=%d area_sym_mean=%.6f area_sym_max=%.6f "
-              "conformal_mean=%.6f conformal_max=%.6f flips=%lld energy=%.6g ideal_rms=%.6g "
-              "ideal_max=%.6g\n",
-              name.c_str(), threads, Median(total), Median(conformal), Median(factor),
-              Median(iterate), r.iterations, d.area_symmetric_mean, d.area_symmetric_max,
-              d.conformal_mean, d.conformal_max, (long long)d.flips, r.energy, err.rms, err.max);
+  std::printf(
+      "| %s | %lld / %zu | %d%s | %.4f | %.3f | %.3f | %.3f | %.4f / %.4f / %.4f | "
+      "%.4f / %.4f | %.4f / %.4f | %lld | %.4g | %s |\n",
+      name.c_str(), (long long)surface.NumPoints(), surface.triangles.size(), r.iterations,
+      r.converged ? "" : " (cap)", Median(iterate) / r.iterations, Median(total), Median(conformal),
+      Median(factor), d.area_ratio_mean, d.area_ratio_min, d.area_ratio_max, d.area_symmetric_mean,
+      d.area_symmetric_max, d.conformal_mean, d.conformal_max, (long long)d.flips, r.energy,
+      vs_ideal.c_str());
+  std::printf(
+      "RESULT mesh=%s threads=%d total_s=%.6f conformal_s=%.6f factor_s=%.6f "
+      "iterations_s=%.6f iterations=%d area_sym_mean=%.6f area_sym_max=%.6f "
+      "conformal_mean=%.6f conformal_max=%.6f flips=%lld energy=%.6g ideal_rms=%.6g "
+      "ideal_max=%.6g\n",
+      name.c_str(), threads, Median(total), Median(conformal), Median(factor), Median(iterate),
+      r.iterations, d.area_symmetric_mean, d.area_symmetric_max, d.conformal_mean, d.conformal_max,
+      (long long)d.flips, r.energy, err.rms, err.max);
   std::fflush(stdout);
 }
 
@@ -147,12 +149,14 @@ int main(int argc, char** argv) {
   }
   if (meshes.empty())
     for (const char* name : {"wavy100", "scroll", "scroll_bulge"})
-      meshes.push_back(std::string(CLEARFLOW_SHARED_DIR) + "/anchors/algos/meshes/" + name + ".vtp");
+      meshes.push_back(std::string(CLEARFLOW_SHARED_DIR) + "/anchors/algos/meshes/" + name +
+                       ".vtp");
   std::printf("ClearFlow planar reformation (ARAP from LSCM), %d thread(s), median of %d\n",
               threads > 0 ? threads : omp_get_max_threads(), repeats);
-  std::printf("| mesh | V / F | iters | s/iter | total s | LSCM s | factor s | area ratio mean / "
-              "min / max | area sym. mean / max | conformal mean / max | flips | energy | vs exact "
-              "unrolling RMS / max |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| mesh | V / F | iters | s/iter | total s | LSCM s | factor s | area ratio mean / "
+      "min / max | area sym. mean / max | conformal mean / max | flips | energy | vs exact "
+      "unrolling RMS / max |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& m : meshes) Run(m, repeats, threads);
   return 0;
 }

@@ -86,8 +86,9 @@ absl::Status BuildSystem(const mesh::PolyData& surface, const internal::SurfaceA
   k_free.setFromTriplets(lower.begin(), lower.end());
   sys.ldlt.compute(k_free);
   if (sys.ldlt.info() != Eigen::Success)
-    return absl::InternalError(absl::StrCat("planar reformation: the cotangent Laplacian of "
-                                            "surface (", n - 1, " unknowns) did not factorize"));
+    return absl::InternalError(
+        absl::StrCat("planar reformation: the cotangent Laplacian of surface (", n - 1,
+                     " unknowns) did not factorize"));
   return absl::OkStatus();
 }
 
@@ -184,8 +185,8 @@ absl::Status GlobalStep(const ArapSystem& sys, const std::vector<Eigen::Vector2d
 
 absl::Status ReformParams::Validate() const {
   if (max_iterations < 1 || max_iterations > 10000)
-    return absl::InvalidArgumentError(absl::StrCat(
-        "params.max_iterations must be in [1, 10000], got ", max_iterations));
+    return absl::InvalidArgumentError(
+        absl::StrCat("params.max_iterations must be in [1, 10000], got ", max_iterations));
   if (!std::isfinite(tolerance) || tolerance < 0 || tolerance >= 1)
     return absl::InvalidArgumentError(
         absl::StrCat("params.tolerance must be finite and in [0, 1), got ", tolerance));

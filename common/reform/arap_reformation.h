@@ -43,7 +43,8 @@ struct Reformation {
   // Final ARAP energy E = 1/2 sum_t sum_edges cot_e |(u_i - u_j) - R_t (x_i - x_j)|^2 with the
   // best rotation R_t of each triangle, which is sum_t A_t ((s1 - 1)^2 + (s2 - 1)^2) in the
   // singular values of the triangle's Jacobian: CGAL's normalisation (its lambda term vanishes
-  // for rotations). Degenerate triangles do not count.
+  // for rotations). Degenerate triangles do not count; near-slivers count with their scaled
+  // cotangents (mesh_topology.h).
   double energy = 0;
   double seconds_conformal = 0;      // topology check and the LSCM start
   double seconds_factorization = 0;  // the cotangent Laplacian, assembled and factorized once

@@ -141,7 +141,8 @@ std::vector<Eigen::Triplet<double>> ConformalTriplets(const LscmDomain& d) {
   for (size_t t = 0; t < d.triangles.size(); ++t) {
     const internal::FlatTriangle& f = d.flat[t];
     for (int k = 0; k < 3; ++k) {
-      const int64_t i = d.triangles[t][size_t((k + 1) % 3)], j = d.triangles[t][size_t((k + 2) % 3)];
+      const int64_t i = d.triangles[t][size_t((k + 1) % 3)],
+                    j = d.triangles[t][size_t((k + 2) % 3)];
       const double w = 0.5 * f.cot[size_t(k)];
       for (int64_t c : {int64_t{0}, n}) {
         m.emplace_back(c + i, c + i, w);
@@ -208,8 +209,8 @@ absl::StatusOr<std::vector<Eigen::Vector2d>> ConformalMapOfUsedPoints(
   m.setFromTriplets(reduced.begin(), reduced.end());
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt(m);
   if (ldlt.info() != Eigen::Success)
-    return absl::InternalError(absl::StrCat(
-        "conformal map: the LSCM matrix of surface (", num_free, " unknowns) did not factorize"));
+    return absl::InternalError(absl::StrCat("conformal map: the LSCM matrix of surface (", num_free,
+                                            " unknowns) did not factorize"));
   const Eigen::VectorXd x = ldlt.solve(rhs);
   if (ldlt.info() != Eigen::Success || !x.allFinite())
     return absl::InternalError("conformal map: the LSCM solve of surface failed");

@@ -87,7 +87,7 @@ DistortionFigures MeasureDistortion(const mesh::PolyData& surface,
     area_uv += std::abs(maps.back().area_uv_signed);
     area_uv_signed += maps.back().area_uv_signed;
   }
-  if (!(area_uv > 0)) return NaNFigures(0);  // every uv triangle collapsed: nothing to measure
+  if (!(area_uv > 0)) return NaNFigures(0);       // every uv triangle collapsed: nothing to measure
   const double c = std::sqrt(area_3d / area_uv);  // the global scale normalisation
   const double orient = area_uv_signed >= 0 ? 1.0 : -1.0;
   Stat area, area_sym, conformal;
@@ -102,8 +102,8 @@ DistortionFigures MeasureDistortion(const mesh::PolyData& surface,
     area_sym.Add(std::max(a, 1.0 / a));
     conformal.Add(s1 / s2);
   }
-  return {area.Mean(),     area.Min(),      area.Max(),     area_sym.Mean(),
-          area_sym.Max(),  conformal.Mean(), conformal.Max(), flips};
+  return {area.Mean(),    area.Min(),       area.Max(),      area_sym.Mean(),
+          area_sym.Max(), conformal.Mean(), conformal.Max(), flips};
 }
 
 AlignmentError RigidAlignmentError(std::span<const Eigen::Vector2d> uv,

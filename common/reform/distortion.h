@@ -25,10 +25,10 @@ namespace clearflow::reform {
 // NaN. Preconditions: uv has one entry per surface point and the triangles index points
 // (CheckReformable); otherwise every figure is NaN and flips is -1.
 struct DistortionFigures {
-  double area_ratio_mean, area_ratio_min, area_ratio_max;
-  double area_symmetric_mean, area_symmetric_max;
-  double conformal_mean, conformal_max;
-  int64_t flips;
+  double area_ratio_mean = 0, area_ratio_min = 0, area_ratio_max = 0;
+  double area_symmetric_mean = 0, area_symmetric_max = 0;
+  double conformal_mean = 0, conformal_max = 0;
+  int64_t flips = 0;
 };
 
 DistortionFigures MeasureDistortion(const mesh::PolyData& surface,

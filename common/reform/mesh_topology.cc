@@ -68,7 +68,8 @@ absl::Status CheckIndices(const mesh::PolyData& surface) {
 std::vector<HalfEdge> SortedHalfEdges(const mesh::PolyData& surface) {
   std::vector<int64_t> start(surface.points.size() + 1, 0);
   for (const auto& tri : surface.triangles)
-    for (int k = 0; k < 3; ++k) ++start[size_t(std::min(tri[size_t(k)], tri[size_t((k + 1) % 3)])) + 1];
+    for (int k = 0; k < 3; ++k)
+      ++start[size_t(std::min(tri[size_t(k)], tri[size_t((k + 1) % 3)])) + 1];
   std::partial_sum(start.begin(), start.end(), start.begin());
   std::vector<HalfEdge> edges(surface.triangles.size() * 3);
   std::vector<int64_t> fill(start.begin(), start.end() - 1);
@@ -76,7 +77,8 @@ std::vector<HalfEdge> SortedHalfEdges(const mesh::PolyData& surface) {
     const auto& tri = surface.triangles[t];
     for (int k = 0; k < 3; ++k) {
       const int64_t a = tri[size_t(k)], b = tri[size_t((k + 1) % 3)];
-      edges[size_t(fill[size_t(std::min(a, b))]++)] = {std::min(a, b), std::max(a, b), int64_t(t), k};
+      edges[size_t(fill[size_t(std::min(a, b))]++)] = {std::min(a, b), std::max(a, b), int64_t(t),
+                                                       k};
     }
   }
   for (size_t v = 0; v + 1 < start.size(); ++v)
@@ -144,8 +146,8 @@ absl::Status CheckConnected(const mesh::PolyData& surface, const std::vector<int
   int64_t components = 0;
   for (int64_t v : used) components += vertices.Find(v) == v ? 1 : 0;
   if (components > 1)
-    return absl::InvalidArgumentError(absl::StrCat(
-        "surface has ", components, " connected components; reformation needs one"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("surface has ", components, " connected components; reformation needs one"));
   return absl::OkStatus();
 }
 
@@ -254,8 +256,8 @@ absl::StatusOr<SurfaceAnalysis> AnalyzeSurface(const mesh::PolyData& surface) {
   out.triangles.reserve(surface.triangles.size());
   double cot_sum = 0;
   for (const auto& tri : surface.triangles) {
-    out.triangles.push_back(FlattenTriangle(point(tri[0]), point(tri[1]), point(tri[2]),
-                                            out.min_area, 0.0));
+    out.triangles.push_back(
+        FlattenTriangle(point(tri[0]), point(tri[1]), point(tri[2]), out.min_area, 0.0));
     const FlatTriangle& f = out.triangles.back();
     if (f.degenerate) {
       ++topo.degenerate_triangles;
@@ -266,8 +268,9 @@ absl::StatusOr<SurfaceAnalysis> AnalyzeSurface(const mesh::PolyData& surface) {
   }
   const int64_t good = int64_t(surface.triangles.size()) - topo.degenerate_triangles;
   if (good == 0)
-    return absl::InvalidArgumentError(absl::StrCat("surface has no triangle with a nonzero area (all ",
-                                                   surface.triangles.size(), " are degenerate)"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("surface has no triangle with a nonzero area (all ", surface.triangles.size(),
+                     " are degenerate)"));
   out.spring_weight = kDegenerateSpringFraction * cot_sum / double(3 * good);
   for (FlatTriangle& f : out.triangles)
     if (f.degenerate) f.cot = {out.spring_weight, out.spring_weight, out.spring_weight};

@@ -59,21 +59,21 @@ struct FlatTriangle {
   std::array<Eigen::Vector2d, 3> x;  // local coordinates, x[0] = 0
   // cot of the angle at corner k (the edge k+1 -> k+2 opposite), times cot_scale.
   std::array<double, 3> cot{};
-  double cot_scale = 1;      // < 1 only for a near-sliver (kMaxCotangent)
-  double area = 0;           // 3D area
-  bool degenerate = false;   // then x = 0 and cot = the spring weight, on all three edges
+  double cot_scale = 1;     // < 1 only for a near-sliver (kMaxCotangent)
+  double area = 0;          // 3D area
+  bool degenerate = false;  // then x = 0 and cot = the spring weight, on all three edges
 };
 
 // What the maps need besides the counts, computed in the same pass as CheckReformable.
 struct SurfaceAnalysis {
   SurfaceTopology topology;
-  std::vector<FlatTriangle> triangles;      // one per surface triangle
-  std::vector<int64_t> compact_index;       // point -> index among used points, or -1
-  std::vector<int64_t> used_points;         // compact index -> point
-  std::vector<int64_t> boundary_points;     // every boundary point, loop after loop
+  std::vector<FlatTriangle> triangles;   // one per surface triangle
+  std::vector<int64_t> compact_index;    // point -> index among used points, or -1
+  std::vector<int64_t> used_points;      // compact index -> point
+  std::vector<int64_t> boundary_points;  // every boundary point, loop after loop
   // Each loop's points in order, in the direction its triangles traverse it.
   std::vector<std::vector<int64_t>> boundary_loops;
-  double total_area = 0;                    // of the non-degenerate triangles
+  double total_area = 0;     // of the non-degenerate triangles
   double min_area = 0;       // below it a triangle is degenerate
   double spring_weight = 0;  // the cot weight of a degenerate triangle's edges
 };

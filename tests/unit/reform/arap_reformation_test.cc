@@ -4,9 +4,9 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
-#include <gtest/gtest.h>
 
 #include "common/io/vtp_reader.h"
 #include "common/reform/distortion.h"
@@ -91,7 +91,8 @@ TEST(ReformPlanar, ScrollUnrollsLikeItsExactUnrolling) {
   // by ~0.006 over the length: the discrete isometry is as close as any map gets.
   auto scroll = io::ReadVtp(testing::SharedMesh("scroll.vtp"));
   ASSERT_TRUE(scroll.ok()) << scroll.status();
-  const std::vector<Eigen::Vector2d> ideal = testing::ReadUvText(testing::SharedMesh("scroll_ideal_uv.txt"));
+  const std::vector<Eigen::Vector2d> ideal =
+      testing::ReadUvText(testing::SharedMesh("scroll_ideal_uv.txt"));
   ASSERT_EQ(ideal.size(), scroll->points.size());
   const Reformation r = Reform(*scroll);
   const DistortionFigures d = MeasureDistortion(*scroll, r.uv);
@@ -154,7 +155,9 @@ double IsoperimetricRatio(const mesh::PolyData& cap, int rings) {
   }
   const int64_t n = 6 * rings, first = cap.NumPoints() - n;  // the last ring is the rim
   for (int64_t k = 0; k < n; ++k)
-    rim += (cap.points[size_t(first + k)] - cap.points[size_t(first + (k + 1) % n)]).cast<double>().norm();
+    rim += (cap.points[size_t(first + k)] - cap.points[size_t(first + (k + 1) % n)])
+               .cast<double>()
+               .norm();
   return 4 * kPi * area / (rim * rim);
 }
 
@@ -206,9 +209,8 @@ TEST(ReformPlanar, SurfacesWithHolesLieFlatWithoutFlips) {
 }
 
 TEST(ReformPlanar, DegenerateTrianglesAndSliversGiveFiniteLayouts) {
-  mesh::PolyData s = testing::Grid(8, 8, [](int i, int j) {
-    return Eigen::Vector3d(i, j, 0.2 * std::sin(i) * std::cos(j));
-  });
+  mesh::PolyData s = testing::Grid(
+      8, 8, [](int i, int j) { return Eigen::Vector3d(i, j, 0.2 * std::sin(i) * std::cos(j)); });
   s.points[0] = {1.0f, 0.5f, 0.0f};  // triangle {0, 8, 9} flat: (1, 0), (1, 1) and between
   s.points[8].z() = 0.0f;
   s.points[9].z() = 0.0f;

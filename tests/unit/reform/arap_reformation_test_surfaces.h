@@ -51,12 +51,13 @@ struct DevelopablePatch {
 
 inline DevelopablePatch CylinderPatch(int nu, int nv, double r, double angle, double h) {
   const double dtheta = angle / (nu - 1), chord = 2 * r * std::sin(dtheta / 2);
-  return {Grid(nu, nv,
-               [&](int i, int j) {
-                 return Eigen::Vector3d(r * std::cos(i * dtheta), r * std::sin(i * dtheta),
-                                        h * j / (nv - 1));
-               }),
-          GridUv(nu, nv, [&](int i, int j) { return Eigen::Vector2d(i * chord, h * j / (nv - 1)); })};
+  return {
+      Grid(nu, nv,
+           [&](int i, int j) {
+             return Eigen::Vector3d(r * std::cos(i * dtheta), r * std::sin(i * dtheta),
+                                    h * j / (nv - 1));
+           }),
+      GridUv(nu, nv, [&](int i, int j) { return Eigen::Vector2d(i * chord, h * j / (nv - 1)); })};
 }
 
 // A cone patch: generators at azimuth phi in [0, span] from the apex, half-angle beta, radii
@@ -70,8 +71,8 @@ inline DevelopablePatch ConePatch(int nu, int nv, double beta, double span, doub
   return {Grid(nu, nv,
                [&](int i, int j) -> Eigen::Vector3d {
                  const double phi = i * dphi;
-                 return Eigen::Vector3d(std::sin(beta) * std::cos(phi), std::sin(beta) * std::sin(phi),
-                                        std::cos(beta)) *
+                 return Eigen::Vector3d(std::sin(beta) * std::cos(phi),
+                                        std::sin(beta) * std::sin(phi), std::cos(beta)) *
                         radius(j);
                }),
           GridUv(nu, nv, [&](int i, int j) -> Eigen::Vector2d {
@@ -94,7 +95,8 @@ inline mesh::PolyData PolarMesh(int first_ring, int rings, double spacing,
     ring_angles.emplace_back();
     for (int m = 0; m < count; ++m) {
       const double angle = 2 * kPi * (m + 0.5 * (k % 2)) / count;  // stagger odd rings
-      const Eigen::Vector2d planar = k * spacing * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+      const Eigen::Vector2d planar =
+          k * spacing * Eigen::Vector2d(std::cos(angle), std::sin(angle));
       ring_points.back().push_back(s.NumPoints());
       ring_angles.back().push_back(angle);
       s.points.push_back(place(planar).cast<float>());
@@ -105,7 +107,8 @@ inline mesh::PolyData PolarMesh(int first_ring, int rings, double spacing,
     const auto &ain = ring_angles[r], &aout = ring_angles[r + 1];
     const size_t n_in = in.size(), n_out = out.size();
     if (n_in == 1) {
-      for (size_t m = 0; m < n_out; ++m) s.triangles.push_back({in[0], out[m], out[(m + 1) % n_out]});
+      for (size_t m = 0; m < n_out; ++m)
+        s.triangles.push_back({in[0], out[m], out[(m + 1) % n_out]});
       continue;
     }
     // Walk both loops once, always advancing the one whose next point comes first by angle.

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <vector>
 
+#include <gtest/gtest.h>
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
-#include <gtest/gtest.h>
 
 #include "tests/unit/reform/arap_reformation_test_surfaces.h"
 
@@ -22,11 +22,14 @@ const Eigen::Matrix3d kTilt =
     Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
 
 mesh::PolyData TiltedGrid() {
-  return Grid(kNu, kNv, [](int i, int j) { return Eigen::Vector3d(kTilt * Eigen::Vector3d(i, 0.5 * j, 0)); });
+  return Grid(kNu, kNv,
+              [](int i, int j) { return Eigen::Vector3d(kTilt * Eigen::Vector3d(i, 0.5 * j, 0)); });
 }
 
 std::vector<Eigen::Vector2d> AffineUv(const Eigen::Matrix2d& a, const Eigen::Vector2d& shift) {
-  return GridUv(kNu, kNv, [&](int i, int j) { return Eigen::Vector2d(a * Eigen::Vector2d(i, 0.5 * j) + shift); });
+  return GridUv(kNu, kNv, [&](int i, int j) {
+    return Eigen::Vector2d(a * Eigen::Vector2d(i, 0.5 * j) + shift);
+  });
 }
 
 TEST(MeasureDistortion, AffineMapHasItsSingularValues) {

@@ -104,8 +104,8 @@ TEST(CheckReformable, RefusesNonManifoldEdgesAndVertices) {
                              {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}});
   EXPECT_EQ(Refusal(fin), "surface edge (0, 1) is non-manifold: 3 triangles share it (at most 2)");
   // Two triangles touching at point 0 only: a bow tie.
-  const auto bow = Triangles({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {-1, 0, 0}, {-1, -1, 0}},
-                             {{0, 1, 2}, {0, 3, 4}});
+  const auto bow =
+      Triangles({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {-1, 0, 0}, {-1, -1, 0}}, {{0, 1, 2}, {0, 3, 4}});
   EXPECT_EQ(Refusal(bow),
             "surface vertex 0 is non-manifold: its triangles form more than one fan (a bow tie)");
 }
@@ -113,7 +113,8 @@ TEST(CheckReformable, RefusesNonManifoldEdgesAndVertices) {
 TEST(CheckReformable, RefusesInconsistentOrientation) {
   const auto s = Triangles({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}}, {{0, 1, 2}, {1, 3, 2}});
   EXPECT_EQ(Refusal(s), "accepted");
-  const auto flipped = Triangles({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}}, {{0, 1, 2}, {1, 2, 3}});
+  const auto flipped =
+      Triangles({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}}, {{0, 1, 2}, {1, 2, 3}});
   EXPECT_EQ(Refusal(flipped),
             "surface triangles 0 and 1 traverse edge (1, 2) in the same direction: inconsistent "
             "orientation");
