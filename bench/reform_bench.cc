@@ -7,7 +7,8 @@
 //   reflection allowed)
 // and "RESULT key=value" lines for scripts (bench/run_reform_vs_cgal.sh).
 //
-// Usage: reform_bench [--repeats 3] [--threads 0 (OpenMP default)] [MESH.vtp|MESH.off ...]
+// Usage: reform_bench [--repeats 3] [--threads 0 (automatic: ReformParams::num_threads)]
+//                     [MESH.vtp|MESH.off ...]
 #include <omp.h>
 
 #include <algorithm>
@@ -151,8 +152,15 @@ int main(int argc, char** argv) {
     for (const char* name : {"wavy100", "scroll", "scroll_bulge"})
       meshes.push_back(std::string(CLEARFLOW_SHARED_DIR) + "/anchors/algos/meshes/" + name +
                        ".vtp");
-  std::printf("ClearFlow planar reformation (ARAP from LSCM), %d thread(s), median of %d\n",
-              threads > 0 ? threads : omp_get_max_threads(), repeats);
+  if (threads > 0) {
+    std::printf("ClearFlow planar reformation (ARAP from LSCM), %d thread(s), median of %d\n",
+                threads, repeats);
+  } else {
+    std::printf(
+        "ClearFlow planar reformation (ARAP from LSCM), automatic threads (one per %lld "
+        "triangles, at most %d), median of %d\n",
+        (long long)reform::kTrianglesPerThread, omp_get_max_threads(), repeats);
+  }
   std::printf(
       "| mesh | V / F | iters | s/iter | total s | LSCM s | factor s | area ratio mean / "
       "min / max | area sym. mean / max | conformal mean / max | flips | energy | vs exact "

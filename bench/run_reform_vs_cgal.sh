@@ -3,8 +3,8 @@
 # machine: builds ../shared/anchors/algos/arap/cgal_param.cpp as RESULTS.md section 1 does
 # (Eigen SparseLU, CGAL's default), generates the meshes with the anchor's gen_meshes.py, runs
 # CGAL's ARAP as shipped (re-factorises per solve) and prefactored (the fair anchor), then
-# ClearFlow's reform_bench with 1 thread and with OpenMP's default, all on the same .off files,
-# and prints per mesh the times, the distortion figures and the ratio ours / CGAL-prefactored.
+# ClearFlow's reform_bench with 1 thread and with its automatic thread count, all on the same
+# .off files, and prints per mesh the times, the distortion figures and the ratio ours / CGAL-prefactored.
 #
 # Usage: bench/run_reform_vs_cgal.sh [BUILD_DIR]   (default: build; needs target reform_bench)
 # Env:   REPEATS (default 3; CGAL as shipped on wavy300 always runs once: ~1 min),
@@ -52,7 +52,7 @@ for m in $meshes; do
   done
 done
 
-echo "== ClearFlow reform_bench, 1 thread and OpenMP's default"
+echo "== ClearFlow reform_bench, 1 thread and automatic threads"
 paths=""
 for m in $meshes; do paths="$paths $work/$m.off"; done
 "$bench" --repeats "$repeats" --threads 1 $paths | tee "$work/ours_1.txt"
@@ -85,8 +85,8 @@ def rigid_error(uv, ideal):  # bench_arap.py's align_error without scale, reflec
     return np.sqrt((d * d).mean()), d.max()
 
 one, dflt = ours(f"{work}/ours_1.txt"), ours(f"{work}/ours_default.txt")
-print("| mesh | CGAL as shipped s | CGAL prefactored s (iters) | ours 1 thr s (iters) | ours default thr s "
-      "| ours/CGAL-pref 1 thr | ours/CGAL-pref default | area sym. mean/max CGAL vs ours | conformal mean/max "
+print("| mesh | CGAL as shipped s | CGAL prefactored s (iters) | ours 1 thr s (iters) | ours auto thr s "
+      "| ours/CGAL-pref 1 thr | ours/CGAL-pref auto | area sym. mean/max CGAL vs ours | conformal mean/max "
       "CGAL vs ours | flips CGAL/ours | energy CGAL/ours | scroll vs exact RMS/max CGAL vs ours |")
 print("|---|---|---|---|---|---|---|---|---|---|---|---|")
 for m in meshes:

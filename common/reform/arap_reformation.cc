@@ -205,19 +205,33 @@ absl::StatusOr<Reformation> ReformPlanar(const mesh::PolyData& surface,
           : int(std::clamp<int64_t>(int64_t(surface.triangles.size()) / kTrianglesPerThread, 1,
                                     omp_get_max_threads()));
   Reformation out;
-  Clock::time_point start = Clock::now();
   ASSIGN_OR_RETURN(internal::SurfaceAnalysis analysis, internal::AnalyzeSurface(surface));
   out.topology = analysis.topology;
-  ASSIGN_OR_RETURN(std::vector<Eigen::Vector2d> uv,
-                   internal::ConformalMapOfUsedPoints(surface, analysis));
-  out.seconds_conformal = SecondsSince(start);
-
-  start = Clock::now();
+  // The LSCM start and the ARAP matrix do not depend on each other: with two threads they are
+  // factorized side by side (the LSCM one, on twice the unknowns, takes longer).
+  absl::StatusOr<std::vector<Eigen::Vector2d>> conformal;
+  absl::Status factorized;
   ArapSystem sys;
-  RETURN_IF_ERROR(BuildSystem(surface, analysis, sys));  // >= 3 used points
-  out.seconds_factorization = SecondsSince(start);
+#pragma omp parallel sections num_threads(std::min(threads, 2))
+  {
+#pragma omp section
+    {
+      const Clock::time_point start = Clock::now();
+      conformal = internal::ConformalMapOfUsedPoints(surface, analysis);
+      out.seconds_conformal = SecondsSince(start);
+    }
+#pragma omp section
+    {
+      const Clock::time_point start = Clock::now();
+      factorized = BuildSystem(surface, analysis, sys);  // >= 3 used points
+      out.seconds_factorization = SecondsSince(start);
+    }
+  }
+  RETURN_IF_ERROR(conformal.status());
+  RETURN_IF_ERROR(factorized);
+  std::vector<Eigen::Vector2d> uv = *std::move(conformal);
 
-  start = Clock::now();
+  const Clock::time_point start = Clock::now();
   std::vector<Eigen::Vector2d> corner_rhs(3 * analysis.triangles.size());
   std::vector<double> energy(analysis.triangles.size());
   std::vector<Eigen::Vector2d> work;

@@ -46,7 +46,8 @@ struct Reformation {
   // for rotations). Degenerate triangles do not count; near-slivers count with their scaled
   // cotangents (mesh_topology.h).
   double energy = 0;
-  double seconds_conformal = 0;      // topology check and the LSCM start
+  // With two or more threads the LSCM start and the factorization run at the same time.
+  double seconds_conformal = 0;      // the LSCM start (after the topology check)
   double seconds_factorization = 0;  // the cotangent Laplacian, assembled and factorized once
   double seconds_iterations = 0;     // all local/global iterations
   SurfaceTopology topology;
