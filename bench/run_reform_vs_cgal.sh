@@ -4,7 +4,8 @@
 # (Eigen SparseLU, CGAL's default), generates the meshes with the anchor's gen_meshes.py, runs
 # CGAL's ARAP as shipped (re-factorises per solve) and prefactored (the fair anchor), then
 # ClearFlow's reform_bench with 1 thread and with its automatic thread count, all on the same
-# .off files, and prints per mesh the times, the distortion figures and the ratio ours / CGAL-prefactored.
+# .off files, and prints per mesh the times, the distortion figures and the ratio
+# ours / CGAL-prefactored.
 #
 # Usage: bench/run_reform_vs_cgal.sh [BUILD_DIR]   (default: build; needs target reform_bench)
 # Env:   REPEATS (default 3; CGAL as shipped on wavy300 always runs once: ~1 min),
