@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <complex>
 #include <utility>
 
 #include <Eigen/SparseCholesky>
@@ -16,6 +17,7 @@ namespace clearflow::reform {
 namespace {
 
 constexpr size_t kExactPinSearchLimit = 2048;
+using Complex = std::complex<double>;
 
 // What LSCM solves on: the used points (compact indices) plus one virtual point per hole, and
 // the surface's triangles plus a fan closing each hole. Free-boundary LSCM on a surface with
@@ -118,25 +120,24 @@ std::pair<int64_t, int64_t> ChoosePins(const LscmDomain& d) {
   return pins;
 }
 
-// E = 1/2 x^T M x over x = (u_0 .. u_n-1, v_0 .. v_n-1). The Dirichlet part puts cot/2 Laplacian
-// weights on each edge, for u and for v. The area part is -1/2 (u_a v_b - u_b v_a) per directed
-// edge a -> b of each triangle; summed with weight 1 over all triangles it cancels on interior
-// edges, leaving the boundary alone, where u and v then couple (the factor gets a third
-// smaller than with coupling everywhere). A near-sliver whose cotangents were scaled must scale
-// its area term too (E_D,t >= |A_t| keeps the whole positive semi-definite), and a degenerate
-// triangle has none: then the terms stay per triangle.
-std::vector<Eigen::Triplet<double>> ConformalTriplets(const LscmDomain& d) {
-  const int64_t n = int64_t(d.points.size());
+// LSCM's energy E_C = E_D - A is a Hermitian form in z = u + i v: E_C = 1/2 z^H H z with
+// H = L + i K, L the Dirichlet part (cot/2 Laplacian weights on each edge) and K real
+// antisymmetric from the area part, -1/2 (u_a v_b - u_b v_a) per directed edge a -> b, which
+// puts +i/2 at (a, b) and -i/2 at (b, a). One complex n x n system in the pattern of L replaces
+// the real 2n x 2n one: a third of the factor's entries and about half its time. Summed with
+// weight 1 over all triangles the area part cancels on interior edges, leaving the boundary
+// alone; a near-sliver whose cotangents were scaled must scale its area term too (E_D,t >= |A_t|
+// keeps H positive semi-definite), and a degenerate triangle has none: then the area terms
+// stay per triangle.
+std::vector<Eigen::Triplet<Complex>> ConformalTriplets(const LscmDomain& d) {
   bool unit_weights = true;
   for (const internal::FlatTriangle& f : d.flat)
     unit_weights = unit_weights && !f.degenerate && f.cot_scale == 1;
-  std::vector<Eigen::Triplet<double>> m;
-  m.reserve(d.triangles.size() * (unit_weights ? 24 : 36));
-  auto add_area_edge = [&](int64_t i, int64_t j, double h) {  // -h (u_i v_j - u_j v_i)
-    m.emplace_back(i, n + j, -h);
-    m.emplace_back(n + j, i, -h);
-    m.emplace_back(j, n + i, h);
-    m.emplace_back(n + i, j, h);
+  std::vector<Eigen::Triplet<Complex>> m;
+  m.reserve(d.triangles.size() * (unit_weights ? 12 : 18));
+  auto add_area_edge = [&](int64_t a, int64_t b, double h) {
+    m.emplace_back(a, b, Complex(0, h));
+    m.emplace_back(b, a, Complex(0, -h));
   };
   for (size_t t = 0; t < d.triangles.size(); ++t) {
     const internal::FlatTriangle& f = d.flat[t];
@@ -144,12 +145,10 @@ std::vector<Eigen::Triplet<double>> ConformalTriplets(const LscmDomain& d) {
       const int64_t i = d.triangles[t][size_t((k + 1) % 3)],
                     j = d.triangles[t][size_t((k + 2) % 3)];
       const double w = 0.5 * f.cot[size_t(k)];
-      for (int64_t c : {int64_t{0}, n}) {
-        m.emplace_back(c + i, c + i, w);
-        m.emplace_back(c + j, c + j, w);
-        m.emplace_back(c + i, c + j, -w);
-        m.emplace_back(c + j, c + i, -w);
-      }
+      m.emplace_back(i, i, w);
+      m.emplace_back(j, j, w);
+      m.emplace_back(i, j, -w);
+      m.emplace_back(j, i, -w);
       if (!unit_weights && !f.degenerate) add_area_edge(i, j, 0.5 * f.cot_scale);
     }
   }
@@ -185,41 +184,40 @@ absl::StatusOr<std::vector<Eigen::Vector2d>> ConformalMapOfUsedPoints(
   const LscmDomain domain = FillHoles(surface, analysis);
   const int64_t n = int64_t(domain.points.size());
   const auto [pin_p, pin_q] = ChoosePins(domain);
-  Eigen::VectorXd pinned_value = Eigen::VectorXd::Zero(2 * n);
-  pinned_value(pin_q) = (domain.points[size_t(pin_q)] - domain.points[size_t(pin_p)]).norm();
-  // Free variables keep their order; the four pinned ones move to the right-hand side.
-  std::vector<int64_t> free_index(size_t(2 * n));
+  std::vector<Complex> pinned_value(size_t(n), 0.0);
+  pinned_value[size_t(pin_q)] =
+      (domain.points[size_t(pin_q)] - domain.points[size_t(pin_p)]).norm();
+  // Free points keep their order; the two pinned ones move to the right-hand side.
+  std::vector<int64_t> free_index(static_cast<size_t>(n));
   int64_t num_free = 0;
-  for (int64_t x = 0; x < 2 * n; ++x) {
-    const bool pinned = x % n == pin_p || x % n == pin_q;
-    free_index[size_t(x)] = pinned ? -1 : num_free++;
-  }
-  std::vector<Eigen::Triplet<double>> reduced;
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(num_free);
-  for (const Eigen::Triplet<double>& e : ConformalTriplets(domain)) {
+  for (int64_t v = 0; v < n; ++v)
+    free_index[size_t(v)] = v == pin_p || v == pin_q ? -1 : num_free++;
+  std::vector<Eigen::Triplet<Complex>> reduced;
+  Eigen::VectorXcd rhs = Eigen::VectorXcd::Zero(num_free);
+  for (const Eigen::Triplet<Complex>& e : ConformalTriplets(domain)) {
     const int64_t r = free_index[size_t(e.row())], c = free_index[size_t(e.col())];
     if (r < 0) continue;
     if (c < 0) {
-      rhs(r) -= e.value() * pinned_value(e.col());
+      rhs(r) -= e.value() * pinned_value[size_t(e.col())];
     } else if (r >= c) {  // SimplicialLDLT reads the lower triangle only
       reduced.emplace_back(r, c, e.value());
     }
   }
-  Eigen::SparseMatrix<double> m(num_free, num_free);
+  Eigen::SparseMatrix<Complex> m(num_free, num_free);
   m.setFromTriplets(reduced.begin(), reduced.end());
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt(m);
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<Complex>, Eigen::Lower> ldlt(m);
   if (ldlt.info() != Eigen::Success)
     return absl::InternalError(absl::StrCat("conformal map: the LSCM matrix of surface (", num_free,
                                             " unknowns) did not factorize"));
-  const Eigen::VectorXd x = ldlt.solve(rhs);
-  if (ldlt.info() != Eigen::Success || !x.allFinite())
+  const Eigen::VectorXcd z = ldlt.solve(rhs);
+  if (ldlt.info() != Eigen::Success || !z.allFinite())
     return absl::InternalError("conformal map: the LSCM solve of surface failed");
   std::vector<Eigen::Vector2d> uv(analysis.used_points.size());  // the virtual points go
-  for (size_t v = 0; v < uv.size(); ++v)
-    for (int c = 0; c < 2; ++c) {
-      const int64_t x_index = c * n + int64_t(v), f = free_index[size_t(x_index)];
-      uv[v](c) = f < 0 ? pinned_value(x_index) : x(f);
-    }
+  for (size_t v = 0; v < uv.size(); ++v) {
+    const int64_t f = free_index[v];
+    const Complex value = f < 0 ? pinned_value[v] : z(f);
+    uv[v] = {value.real(), value.imag()};
+  }
   MatchArea(surface, analysis, uv);
   return uv;
 }
