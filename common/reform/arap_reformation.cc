@@ -86,8 +86,9 @@ absl::Status BuildSystem(const mesh::PolyData& surface, const internal::SurfaceA
   k_free.setFromTriplets(lower.begin(), lower.end());
   sys.ldlt.compute(k_free);
   if (sys.ldlt.info() != Eigen::Success)
-    return absl::InternalError(absl::StrCat("planar reformation: the cotangent Laplacian of "
-                                            "surface (", n - 1, " unknowns) did not factorize"));
+    return absl::InternalError(
+        absl::StrCat("planar reformation: the cotangent Laplacian of surface (", n - 1,
+                     " unknowns) did not factorize"));
   return absl::OkStatus();
 }
 
@@ -184,8 +185,8 @@ absl::Status GlobalStep(const ArapSystem& sys, const std::vector<Eigen::Vector2d
 
 absl::Status ReformParams::Validate() const {
   if (max_iterations < 1 || max_iterations > 10000)
-    return absl::InvalidArgumentError(absl::StrCat(
-        "params.max_iterations must be in [1, 10000], got ", max_iterations));
+    return absl::InvalidArgumentError(
+        absl::StrCat("params.max_iterations must be in [1, 10000], got ", max_iterations));
   if (!std::isfinite(tolerance) || tolerance < 0 || tolerance >= 1)
     return absl::InvalidArgumentError(
         absl::StrCat("params.tolerance must be finite and in [0, 1), got ", tolerance));
@@ -198,21 +199,39 @@ absl::Status ReformParams::Validate() const {
 absl::StatusOr<Reformation> ReformPlanar(const mesh::PolyData& surface,
                                          const ReformParams& params) {
   RETURN_IF_ERROR(params.Validate());
-  const int threads = params.num_threads > 0 ? params.num_threads : omp_get_max_threads();
+  const int threads =
+      params.num_threads > 0
+          ? params.num_threads
+          : int(std::clamp<int64_t>(int64_t(surface.triangles.size()) / kTrianglesPerThread, 1,
+                                    omp_get_max_threads()));
   Reformation out;
-  Clock::time_point start = Clock::now();
   ASSIGN_OR_RETURN(internal::SurfaceAnalysis analysis, internal::AnalyzeSurface(surface));
   out.topology = analysis.topology;
-  ASSIGN_OR_RETURN(std::vector<Eigen::Vector2d> uv,
-                   internal::ConformalMapOfUsedPoints(surface, analysis));
-  out.seconds_conformal = SecondsSince(start);
-
-  start = Clock::now();
+  // The LSCM start and the ARAP matrix do not depend on each other: with two threads they are
+  // factorized side by side (the LSCM one, on twice the unknowns, takes longer).
+  absl::StatusOr<std::vector<Eigen::Vector2d>> conformal;
+  absl::Status factorized;
   ArapSystem sys;
-  RETURN_IF_ERROR(BuildSystem(surface, analysis, sys));  // >= 3 used points
-  out.seconds_factorization = SecondsSince(start);
+#pragma omp parallel sections num_threads(std::min(threads, 2))
+  {
+#pragma omp section
+    {
+      const Clock::time_point start = Clock::now();
+      conformal = internal::ConformalMapOfUsedPoints(surface, analysis);
+      out.seconds_conformal = SecondsSince(start);
+    }
+#pragma omp section
+    {
+      const Clock::time_point start = Clock::now();
+      factorized = BuildSystem(surface, analysis, sys);  // >= 3 used points
+      out.seconds_factorization = SecondsSince(start);
+    }
+  }
+  RETURN_IF_ERROR(conformal.status());
+  RETURN_IF_ERROR(factorized);
+  std::vector<Eigen::Vector2d> uv = *std::move(conformal);
 
-  start = Clock::now();
+  const Clock::time_point start = Clock::now();
   std::vector<Eigen::Vector2d> corner_rhs(3 * analysis.triangles.size());
   std::vector<double> energy(analysis.triangles.size());
   std::vector<Eigen::Vector2d> work;

@@ -22,10 +22,15 @@ struct ReformParams {
   // Also stops once E is below kIsometryEnergyFraction of the surface area: a developable
   // surface has then been unrolled to rounding and further iterations only stir the noise.
   double tolerance = 1e-6;
-  int num_threads = 0;  // local steps and right-hand sides; 0 = OpenMP's default
+  // Threads of the local steps and right-hand sides. 0: OpenMP's default, but at most one per
+  // kTrianglesPerThread triangles (below that an iteration's fork and join cost more than
+  // they save, and far more on a loaded machine, where a waiting thread spins).
+  int num_threads = 0;
   // InvalidArgument naming the field and its limit.
   absl::Status Validate() const;
 };
+
+inline constexpr int64_t kTrianglesPerThread = 50000;
 
 // An energy this small per unit area means singular values within ~1e-6 of 1 (float input
 // coordinates alone leave ~1e-14).
@@ -38,9 +43,11 @@ struct Reformation {
   // Final ARAP energy E = 1/2 sum_t sum_edges cot_e |(u_i - u_j) - R_t (x_i - x_j)|^2 with the
   // best rotation R_t of each triangle, which is sum_t A_t ((s1 - 1)^2 + (s2 - 1)^2) in the
   // singular values of the triangle's Jacobian: CGAL's normalisation (its lambda term vanishes
-  // for rotations). Degenerate triangles do not count.
+  // for rotations). Degenerate triangles do not count; near-slivers count with their scaled
+  // cotangents (mesh_topology.h).
   double energy = 0;
-  double seconds_conformal = 0;      // topology check and the LSCM start
+  // With two or more threads the LSCM start and the factorization run at the same time.
+  double seconds_conformal = 0;      // the LSCM start (after the topology check)
   double seconds_factorization = 0;  // the cotangent Laplacian, assembled and factorized once
   double seconds_iterations = 0;     // all local/global iterations
   SurfaceTopology topology;
