@@ -14,12 +14,14 @@
 namespace clearflow::reform {
 
 // Minimizes the conformal energy E_C = E_D - A (Dirichlet energy minus the signed uv area, the
-// symmetric formulation of LSCM by Mullen et al. 2008, equal to Levy's), with two boundary points
-// pinned: the two farthest apart (exactly up to 2048 boundary points, else by repeated farthest-
-// point sweeps). Any number of boundary loops works: the area term is summed per triangle. One
-// Eigen SimplicialLDLT solve. The layout is then scaled by one factor so that its area equals
-// the surface's (the pins only fix a similarity). One uv per input point; points no triangle uses
-// get (0, 0). Errors: CheckReformable's InvalidArgument; Internal if the factorization fails.
+// symmetric formulation of LSCM by Mullen et al. 2008, equal to Levy's) with two points of the
+// outer (longest) boundary loop pinned: the two farthest apart (exactly up to 2048 loop points,
+// else by repeated farthest-point sweeps). Holes (the other loops) are closed by a fan to their
+// centroid for the solve only: with them open, LSCM's near-null modes fold the layout. One
+// Eigen SimplicialLDLT solve of E_C as a complex Hermitian form in u + i v. The layout is then
+// scaled by one factor so that its area equals the surface's (the pins only fix a similarity).
+// One uv per input point; points no triangle uses get (0, 0). Errors: CheckReformable's
+// InvalidArgument; Internal if the factorization fails.
 absl::StatusOr<std::vector<Eigen::Vector2d>> ConformalMap(const mesh::PolyData& surface);
 
 namespace internal {
