@@ -49,3 +49,8 @@ target_compile_definitions(glyph_bench PRIVATE CLEARFLOW_SHARED_DIR="${PROJECT_S
 clearflow_add_bench(reform_bench SOURCES reform_bench.cc
                     LIBS clearflow::reform clearflow::io OpenMP::OpenMP_CXX)
 target_compile_definitions(reform_bench PRIVATE CLEARFLOW_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+
+# A family of 20 time-surface-like members of ~10k triangles reformed, stacked and summarized
+# (the issue's "under 2 s on both cores").
+clearflow_add_bench(reform_family_bench SOURCES reform_family_bench.cc
+                    LIBS clearflow::reform OpenMP::OpenMP_CXX)

@@ -131,42 +131,46 @@ PY
   cf render --session "$session" --item "$pruned_obj" --legend --out "$out/glyphs_pruned.png" | sed 's/^/  /'
 } >>"$summary" || echo "  (glyph pictures unavailable: see $out/server.log)" >>"$summary"
 
-# Planar reformation (Paper D, the thesis' Figs. 4.8-4.10): a family of time surfaces of the
-# embedded double gyre (a vertical strip whose time lines fold in the gyres), each laid flat
-# (reform.json: distortion of the last member; metric colour and tensor lines), all stacked
-# with a vorticity transfer function for opacity, and the vorticity's per-point statistics as
-# box plots over the first member (reform_family.json).
+# Planar reformation (Paper D, the thesis' Figs. 4.8-4.10). A family of 9 time surfaces of the
+# embedded double gyre (a vertical strip whose time line folds in the gyres: developable, so the
+# reformation must be isometric) reformed, stacked with a vorticity transfer function for
+# opacity, and the vorticity's per-point statistics as box plots over the first member
+# (reform_family.json, reform_family/); and a rolled-up time surface of the tornado, which no
+# flat layout keeps undistorted, with its metric (area change) and tensor lines (reform.json).
 family_json="$(cf --json time-surfaces builtin/double_gyre --origin 0.1,0.1,0.002 --edge-p 1.8,0.8,0 \
                --edge-q 0,0,0.016 --res-p 120 --res-q 8 --output-times 0:8:9 --attribute vorticity \
                --step 0.05 --session "$session")"
 family="$(echo "$family_json" | /usr/bin/python3 -c 'import json,sys; print(json.load(sys.stdin)["family"])')"
-last="$(echo "$family_json" | /usr/bin/python3 -c 'import json,sys; print(json.load(sys.stdin)["members"][-1]["object"])')"
-cf --json reform "$last" --session "$session" --tensor-lines 60 --out "$out/reformed_last.vtp" \
-   >"$out/reform.json"
-cf --json reform-family "$family" --session "$session" --spacing-per-time 0.15 \
+cf --json reform-family "$family" --session "$session" --spacing-per-time 0.05 \
    --statistic vorticity_magnitude --reference 0 --opacity-by vorticity_magnitude:0=0.05,1.5=0.9 \
    --out-dir "$out/reform_family" >"$out/reform_family.json"
+tornado="$(cf --json time-surfaces builtin/tornado --origin 0.2,0.5,0.2 --edge-p 0.6,0,0 --edge-q 0,0,0.6 \
+           --res-p 50 --res-q 50 --output-times 1.5 --attribute vorticity --step 0.02 --session "$session" |
+           /usr/bin/python3 -c 'import json,sys; print(json.load(sys.stdin)["members"][0]["object"])')"
+cf --json reform "$tornado" --session "$session" --tensor-lines 80 --out "$out/reformed_tornado.vtp" \
+   >"$out/reform.json"
 {
   echo
-  echo "Planar reformation of 9 double-gyre time surfaces (reform.json, reform_family.json):"
+  echo "Planar reformation (reform.json, reform_family.json, reform_family/):"
   /usr/bin/python3 - "$out/reform.json" "$out/reform_family.json" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
-print(f"  last member: {r['iterations']} ARAP iterations in {r['seconds']:.3f} s, area sym. mean"
-      f" {r['area_symmetric']['mean']:.4f} max {r['area_symmetric']['max']:.4f}, conformal mean"
-      f" {r['conformal']['mean']:.4f}, flips {r['flips']}")
+print(f"  tornado time surface t=1.5 (2,500 points): {r['iterations']} ARAP iterations in"
+      f" {r['seconds']:.3f} s, area sym. mean {r['area_symmetric']['mean']:.3f}, conformal mean"
+      f" {r['conformal']['mean']:.3f}, flips {r['flips']}")
 f = json.load(open(sys.argv[2]))
-print(f"  family of {len(f['members'])} reformed, stacked and summarized in {f['seconds']:.3f} s")
+print(f"  double-gyre family of {len(f['members'])} reformed, stacked and summarized in {f['seconds']:.3f} s")
 for m in f["members"]:
     print(f"    {m['source']}: {m['iterations']:3d} iterations, area sym. mean"
           f" {m['area_symmetric_mean']:.4f}, alignment RMS {m['alignment_rms']:.4f}")
 PY
-  cf render --session "$session" --item "$last/reformed:metric_area:RdBu" --item "$last/tensor_lines:sqrt_eigenvalue:YlOrRd" \
-     --legend --azimuth -90 --elevation 89.9 --ortho --out "$out/reform_metric.png" | sed 's/^/  /'
-  cf render --session "$session" --item "$last/reformed:velocity_tangential_ratio:Greens" --legend \
-     --azimuth -90 --elevation 89.9 --ortho --out "$out/reform_tangential_ratio.png" | sed 's/^/  /'
-  cf render --session "$session" --item "$last:vorticity_magnitude:Purples" --legend \
-     --azimuth 35 --elevation 30 --out "$out/reform_source.png" | sed 's/^/  /'
+  cf render --session "$session" --item "$tornado:vorticity_magnitude:Purples" --legend \
+     --azimuth 35 --elevation 30 --out "$out/reform_tornado_3d.png" | sed 's/^/  /'
+  cf render --session "$session" --item "$tornado/reformed:metric_area:RdBu::0,2" \
+     --item "$tornado/tensor_lines:sqrt_eigenvalue:YlOrRd::0,3" --legend --azimuth -90 --elevation 89.9 \
+     --ortho --out "$out/reform_tornado_metric.png" | sed 's/^/  /'
+  cf render --session "$session" --item "$tornado/reformed:velocity_tangential_ratio:Greens" --legend \
+     --azimuth -90 --elevation 89.9 --ortho --out "$out/reform_tornado_tangential_ratio.png" | sed 's/^/  /'
 } >>"$summary" || echo "  (reformation pictures unavailable: see $out/server.log)" >>"$summary"
 cf session-delete "$session"
 

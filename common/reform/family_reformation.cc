@@ -56,6 +56,12 @@ absl::StatusOr<SurfaceReformation> ReformWithFigures(const mesh::PolyData& surfa
   auto flat = ReformedSurface(surface, out.reformation.uv);
   if (!flat.ok()) return flat.status();
   out.flat = std::move(*flat);
+  // The flat surface faces +z: the source's 3D `normals` (copied with its other arrays) would
+  // shade it as if it were still curved, so they are kept as `source_normals`.
+  for (mesh::DataArray& a : out.flat.point_data)
+    if (a.name == "normals") a.name = "source_normals";
+  mesh::DataArray& up = out.flat.PointArray("normals", 3);
+  for (size_t p = 0; p < out.flat.points.size(); ++p) up.values[3 * p + 2] = 1.0f;
   return out;
 }
 

@@ -10,7 +10,8 @@
 
 namespace clearflow::cli {
 
-// OBJECT[:COLOR_BY[:COLOR_MAP[:OPACITY]]], e.g. sessions/x/objects/1:speed:YlOrRd:0.5
+// OBJECT[:COLOR_BY[:COLOR_MAP[:OPACITY[:MIN,MAX]]]], e.g. sessions/x/objects/1:speed:YlOrRd:0.5
+// (MIN,MAX: the colour map's range instead of the data's; an empty OPACITY keeps it opaque).
 absl::StatusOr<v1::RenderItem> ParseRenderItem(const std::string& spec, bool legend) {
   // Object names contain no ':', so the first field is the whole name.
   std::vector<std::string> parts = absl::StrSplit(spec, ':');
@@ -18,16 +19,25 @@ absl::StatusOr<v1::RenderItem> ParseRenderItem(const std::string& spec, bool leg
   item.set_object(parts[0]);
   if (parts.size() > 1) item.set_color_by(parts[1]);
   if (parts.size() > 2) item.set_color_map(parts[2]);
-  if (parts.size() > 3) {
+  if (parts.size() > 3 && !parts[3].empty()) {
     double opacity;
     if (!absl::SimpleAtod(parts[3], &opacity))
       return absl::InvalidArgumentError(
           absl::StrCat("--item '", spec, "': opacity '", parts[3], "' is not a number"));
     item.set_opacity(opacity);
   }
-  if (parts.size() > 4)
-    return absl::InvalidArgumentError(
-        absl::StrCat("--item '", spec, "': expected OBJECT[:COLOR_BY[:COLOR_MAP[:OPACITY]]]"));
+  if (parts.size() > 4) {
+    const std::vector<std::string> range = absl::StrSplit(parts[4], ',');
+    double lo = 0, hi = 0;
+    if (range.size() != 2 || !absl::SimpleAtod(range[0], &lo) || !absl::SimpleAtod(range[1], &hi))
+      return absl::InvalidArgumentError(
+          absl::StrCat("--item '", spec, "': range '", parts[4], "' is not MIN,MAX"));
+    item.add_range(lo);
+    item.add_range(hi);
+  }
+  if (parts.size() > 5)
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--item '", spec, "': expected OBJECT[:COLOR_BY[:COLOR_MAP[:OPACITY[:MIN,MAX]]]]"));
   item.set_legend(legend);  // the server draws a legend per coloured item and per glyph attribute
   return item;
 }
@@ -229,8 +239,8 @@ void AddSessionVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs) {
         "render", "render session objects offscreen to a PNG (EGL: GPU if present, else llvmpipe)");
     command->add_option("--session", o->session, "sessions/ID the objects belong to");
     command->add_option("--item", o->items,
-                        "OBJECT[:COLOR_BY[:COLOR_MAP[:OPACITY]]] (repeatable), e.g. "
-                        "sessions/x/objects/1:speed:YlOrRd:0.6")
+                        "OBJECT[:COLOR_BY[:COLOR_MAP[:OPACITY[:MIN,MAX]]]] (repeatable), e.g. "
+                        "sessions/x/objects/1:speed:YlOrRd:0.6 or ...:metric_area:RdBu::0.5,2")
         ->required();
     command->add_option("--azimuth", o->azimuth, "degrees about +z")->capture_default_str();
     command->add_option("--elevation", o->elevation, "degrees above the xy plane")
