@@ -103,6 +103,26 @@ class FamilyTest(unittest.TestCase):
                 s.reform_family([fam.members[0].object, fam.members[1].object],
                                 statistic="vorticity_magnitude", reference=5)
             self.assertEqual(e.exception.fields, ["reference"])
+            # The stack drawn with a per-vertex opacity transfer function: fully transparent
+            # everywhere gives the background alone, opaque does not.
+            def stack_png(opacity):
+                item = RenderItem(r.stack, color_by="vorticity_magnitude",
+                                  opacity_by="vorticity_magnitude",
+                                  opacity_points=[(0.0, opacity), (10.0, opacity)])
+                try:
+                    return s.render([item], width=96, height=64).png
+                except clearflow.ClearFlowError as error:
+                    if error.code == Code.UNAVAILABLE:
+                        skip_without_renderer(self, error.message)
+                    raise
+            empty = s.render([RenderItem(r.stack, opacity_by="vorticity_magnitude",
+                                         opacity_points=[(0.0, 0.0)])], width=96, height=64)
+            self.assertEqual(stack_png(0.0), empty.png)
+            self.assertNotEqual(stack_png(1.0), empty.png)
+            with self.assertRaises(clearflow.ClearFlowError) as e:
+                s.render([RenderItem(r.stack, opacity_by="vorticity_magnitude",
+                                     opacity_points=[(1.0, 0.5), (0.0, 1.0)])])
+            self.assertEqual(e.exception.fields, ["items[0].opacity_points[2]"])
 
     def test_bad_times_name_the_field(self):
         with self.assertRaises(clearflow.ClearFlowError) as e:

@@ -184,7 +184,8 @@ int RunReformFamily(CliContext& c, const ReformOptions& o) {
     if (!r->statistics().empty())
       if (absl::Status s = write("statistics.vtp", r->statistics_vtp()); !s.ok()) return Fail(s);
     // The pictures: the stack (coloured by the statistic's array, or by time; transparent by
-    // --opacity-by), and the box plots over the reference member.
+    // --opacity-by), and the box plots over the reference member (coloured by their mean, with
+    // their own legend).
     stack_item.set_object(r->stack());
     if (stack_item.color_by().empty()) stack_item.set_color_by("member_time");
     const std::string stack_png = (std::filesystem::path(o.out_dir) / "stack.png").string();
@@ -195,7 +196,7 @@ int RunReformFamily(CliContext& c, const ReformOptions& o) {
       const std::string png = (std::filesystem::path(o.out_dir) / "statistics.png").string();
       v1::RenderItem surface = Item(r->members(int(o.reference)).source(), "", "", false);
       surface.set_opacity(0.6);
-      if (absl::Status s = RenderPng(c, o.session, {Item(r->statistics(), "mean", "", true), surface},
+      if (absl::Status s = RenderPng(c, o.session, {Item(r->statistics(), "", "", true), surface},
                                      png, false);
           !s.ok())
         return Fail(s);

@@ -27,6 +27,9 @@ class RenderItem:
     range: (min, max) of the colour map in the array's units; None = the data range.
     legend: draw a colour legend for this item.
     color: flat RGB in [0, 1] when color_by is empty.
+    opacity_by / opacity_points: per-vertex opacity of a surface, the piecewise-linear transfer
+        function [(value, opacity), ...] (values increasing) of that point array, multiplying
+        `opacity` (focus+context over a stack of reformed surfaces, thesis Fig. 4.10).
     """
     object: str
     color_by: str = ""
@@ -37,6 +40,8 @@ class RenderItem:
     range: Optional[Tuple[float, float]] = None
     legend: bool = False
     color: Optional[Tuple[float, float, float]] = None
+    opacity_by: str = ""
+    opacity_points: Sequence[Tuple[float, float]] = ()
 
 
 @dataclass
@@ -66,7 +71,9 @@ def item_proto(item, index: int, legend: bool) -> pb.RenderItem:
         line_style=params.line_style(item.line_style), line_width=item.line_width,
         range=params.floats(item.range, f"items[{index}].range", 2),
         legend=bool(item.legend or (legend and item.color_by)),
-        color=params.floats(item.color, f"items[{index}].color", 3))
+        color=params.floats(item.color, f"items[{index}].color", 3),
+        opacity_by=item.opacity_by,
+        opacity_points=[float(x) for point in item.opacity_points for x in point])
 
 
 def camera_proto(camera) -> pb.Camera:
