@@ -160,8 +160,8 @@ absl::StatusOr<std::string> SessionStore::AddDerivedObject(absl::string_view par
   object->family = std::move(family);
   object->geometry = std::move(geometry);
   object->bytes = bytes;
-  s.bytes += bytes - replacing;
-  total_bytes_ += bytes - replacing;
+  s.bytes = s.bytes - replacing + bytes;  // replacing <= s.bytes: it is counted there
+  total_bytes_ = total_bytes_ - replacing + bytes;
   s.objects[name] = std::move(object);
   return name;
 }

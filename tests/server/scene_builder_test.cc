@@ -352,5 +352,80 @@ TEST(SceneCameraTest, CameraIsFittedThenTurnedAndZoomed) {
               {"camera.zoom must be in [1e-06, 1e+06] (0 = 1), got -1"});
 }
 
+// Per-vertex opacity: the transfer function of opacity_by at each vertex (q = x + 2y: 0, 1, 3,
+// 2), clamped at the end points; a vector's magnitude by NAME_magnitude; bad points are refused.
+TEST_F(SceneBuilderTest, OpacityByGivesEachVertexTheTransferFunctionsValue) {
+  auto scene = BuildStyled(square_, [](v1::RenderItem& item) {
+    item.set_opacity_by("q");
+    for (double v : {1.0, 0.2, 3.0, 1.0}) item.add_opacity_points(v);  // (1, 0.2), (3, 1)
+  });
+  ASSERT_TRUE(scene.ok()) << scene.status();
+  const std::vector<float>& a = scene->meshes[0].alphas;
+  ASSERT_EQ(a.size(), 4u);
+  EXPECT_FLOAT_EQ(a[0], 0.2f);  // q = 0, below the first point
+  EXPECT_FLOAT_EQ(a[1], 0.2f);  // q = 1
+  EXPECT_FLOAT_EQ(a[2], 1.0f);  // q = 3
+  EXPECT_FLOAT_EQ(a[3], 0.6f);  // q = 2, halfway
+  auto magnitude = BuildStyled(square_, [](v1::RenderItem& item) {
+    item.set_color_by("u_magnitude");
+    item.set_opacity_by("u_magnitude");
+    for (double v : {0.0, 0.0, 15.0, 1.0}) item.add_opacity_points(v);
+  });
+  ASSERT_TRUE(magnitude.ok()) << magnitude.status();
+  EXPECT_FLOAT_EQ(magnitude->meshes[0].alphas[1], 5.0f / 15.0f);  // |u| = 5 k
+  EXPECT_FLOAT_EQ(magnitude->meshes[0].coloring.scalars[2], 10.0f);
+  auto odd = BuildStyled(square_, [](v1::RenderItem& item) {
+    item.set_opacity_by("q");
+    item.add_opacity_points(1.0);
+  });
+  ExpectError(odd.status(), absl::StatusCode::kInvalidArgument, {"items[0].opacity_points"});
+  auto unknown = BuildStyled(square_, [](v1::RenderItem& item) {
+    item.set_opacity_by("nope");
+    for (double v : {0.0, 1.0}) item.add_opacity_points(v);
+  });
+  ExpectError(unknown.status(), absl::StatusCode::kInvalidArgument, {"items[0].opacity_by", "nope"});
+}
+
+// A statistics object draws as one box plot per glyph point, standing on the surface along its
+// normal, coloured by the mean, with the documented params (world units of the statistic).
+TEST_F(SceneBuilderTest, StatisticsDrawAsBoxPlots) {
+  mesh::PolyData g;
+  g.points = {Vec3f(0, 0, 0), Vec3f(1, 0, 0)};
+  g.verts = {0, 1};
+  const float mean[] = {1, 3}, median[] = {1.5f, 3}, sd[] = {0.5f, 1}, q1[] = {0.5f, 2},
+              q3[] = {2, 4};
+  for (const auto& [name, values] : {std::pair{"mean", mean}, std::pair{"median", median},
+                                     std::pair{"std_dev", sd}, std::pair{"q1", q1},
+                                     std::pair{"q3", q3}}) {
+    mesh::DataArray& a = g.PointArray(name, 1);
+    a.values = {values[0], values[1]};
+  }
+  AddVectors(g, "normals", [](size_t) { return Vec3f(0.0f, 1.0f, 0.0f); });
+  const std::string stats = *store_.AddObject(session_, "statistics", "", g);
+  auto scene = Build(Items({stats}));
+  ASSERT_TRUE(scene.ok()) << scene.status();
+  ASSERT_EQ(scene->glyphs.size(), 1u);
+  const render::GlyphSet& set = scene->glyphs[0];
+  EXPECT_EQ(set.kind, render::GlyphKind::kBoxPlot);
+  ASSERT_EQ(set.instances.size(), 2u);
+  EXPECT_EQ(set.scalars, (std::vector<float>{1, 3}));
+  // Range of the statistic 0.5 .. 4 (q1 of point 0, mean + sd and q3 of point 1).
+  const float k = (set.instances[1].params[0]) / 1.0f;  // world length per unit = sigma_1's
+  EXPECT_GT(k, 0);
+  EXPECT_NEAR(set.instances[0].params[0], 0.5f * k, 1e-6f);
+  EXPECT_NEAR(set.instances[0].params[1], 0.5f * k, 1e-6f);   // median - mean
+  EXPECT_NEAR(set.instances[0].params[2], -0.5f * k, 1e-6f);  // q1 - mean
+  EXPECT_NEAR(set.instances[0].params[3], 1.0f * k, 1e-6f);   // q3 - mean
+  // Both stand along +y, the higher mean higher above its point.
+  const Vec3f up0 = set.instances[0].rotation * Vec3f::UnitZ();
+  EXPECT_NEAR(up0.y(), 1.0f, 1e-5f);
+  const float h0 = set.instances[0].position.y(), h1 = set.instances[1].position.y();
+  EXPECT_NEAR(h1 - h0, (3.0f - 1.0f) * k, 1e-5f);
+  mesh::PolyData bad = g;
+  bad.point_data.erase(bad.point_data.begin());  // no "mean"
+  const std::string broken = *store_.AddObject(session_, "statistics", "", bad);
+  ExpectError(Build(Items({broken})).status(), absl::StatusCode::kInvalidArgument, {"mean"});
+}
+
 }  // namespace
 }  // namespace clearflow::server

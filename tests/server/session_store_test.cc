@@ -220,5 +220,48 @@ TEST(SessionStoreTest, ObjectCountPerSessionIsBounded) {
               absl::StatusCode::kResourceExhausted, {"maximum of 4 objects"});
 }
 
+// Results derived from an object ("{object}/reformed") take no ordinal, replace an earlier
+// result of their name with its bytes given back, list after the objects made before them, and
+// need their parent; families are numbered per session and carried by their members.
+TEST(SessionStoreTest, DerivedObjectsKeepTheOrdinalsAndReplaceThemselves) {
+  SessionStore store(Small());
+  const std::string s = store.Create(0s)->name;
+  auto family = store.NewFamily(s);
+  ASSERT_TRUE(family.ok());
+  EXPECT_EQ(*family, s + "/families/1");
+  EXPECT_EQ(*store.NewFamily(s), s + "/families/2");
+  const std::string first = *store.AddObject(s, "time_surface", "gyre", Line(10), *family);
+  auto derived = store.AddDerivedObject(first, "reformed", "reformed_surface", "gyre", Line(20),
+                                        *family);
+  ASSERT_TRUE(derived.ok()) << derived.status();
+  EXPECT_EQ(*derived, first + "/reformed");
+  EXPECT_EQ(*store.AddObject(s, "time_surface", "gyre", Line(10)), s + "/objects/2");
+  EXPECT_EQ(store.Get(s)->bytes, 2 * LineBytes(10) + LineBytes(20));
+
+  // Again: replaced, not added; the session's bytes follow the new size.
+  ASSERT_TRUE(store.AddDerivedObject(first, "reformed", "reformed_surface", "gyre", Line(5)).ok());
+  EXPECT_EQ(store.Get(s)->objects, 3u);
+  EXPECT_EQ(store.Get(s)->bytes, 2 * LineBytes(10) + LineBytes(5));
+  EXPECT_EQ(store.TotalBytes(), 2 * LineBytes(10) + LineBytes(5));
+  EXPECT_EQ((*store.GetObject(first + "/reformed"))->geometry.NumPoints(), 5);
+
+  // Listed in the order made: the replaced result is the newest.
+  auto list = store.ListObjects(s);
+  ASSERT_TRUE(list.ok());
+  ASSERT_EQ(list->size(), 3u);
+  EXPECT_EQ((*list)[0]->name, first);
+  EXPECT_EQ((*list)[0]->family, *family);
+  EXPECT_EQ((*list)[1]->name, s + "/objects/2");
+  EXPECT_EQ((*list)[2]->name, first + "/reformed");
+  EXPECT_EQ((*list)[2]->ordinal, (*list)[0]->ordinal);
+
+  ExpectError(store.AddDerivedObject(s + "/objects/9", "reformed", "", "", Line(2)).status(),
+              absl::StatusCode::kNotFound, {"not found"});
+  // The budget counts a replacement's net growth: 9,000 bytes per session.
+  ExpectError(store.AddDerivedObject(first, "reformed", "", "", Line(400)).status(),
+              absl::StatusCode::kResourceExhausted, {"--session-mb"});
+  EXPECT_EQ((*store.GetObject(first + "/reformed"))->geometry.NumPoints(), 5) << "kept on refusal";
+}
+
 }  // namespace
 }  // namespace clearflow::server
