@@ -3,7 +3,9 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "common/reform/family_members.h"
 #include "common/reform/reformed_surface.h"
+#include "common/status/field_violation.h"
 
 namespace clearflow::reform {
 namespace {
@@ -74,10 +76,9 @@ absl::StatusOr<FamilyReformation> ReformFamilyMembers(std::span<const mesh::Poly
     return absl::InvalidArgumentError(absl::StrCat("times: ", times.size(), " for ",
                                                    members.size(), " members"));
   for (size_t k = 1; k < members.size(); ++k)
-    if (members[k]->points.size() != members[0]->points.size())
-      return absl::InvalidArgumentError(absl::StrCat(
-          "members[", k, "] has ", members[k]->points.size(), " points, members[0] ",
-          members[0]->points.size(), ": a family's members share their vertices"));
+    if (absl::Status s = CheckMemberPoints(k, members[k]->points.size(), members[0]->points.size());
+        !s.ok())
+      return s;
   ReformParams one = params;
   one.num_threads = 1;
   std::vector<absl::StatusOr<SurfaceReformation>> done(members.size(),
@@ -87,17 +88,23 @@ absl::StatusOr<FamilyReformation> ReformFamilyMembers(std::span<const mesh::Poly
   FamilyReformation out;
   std::vector<mesh::PolyData> flats;
   for (size_t k = 0; k < members.size(); ++k) {
-    if (!done[k].ok())
-      return absl::Status(done[k].status().code(),
-                          absl::StrCat("members[", k, "]: ", done[k].status().message()));
+    if (!done[k].ok()) {
+      const std::string message(done[k].status().message());
+      const std::string field = absl::StrCat("members[", k, "]");
+      if (done[k].status().code() == absl::StatusCode::kInvalidArgument)
+        return status::InvalidField(field, message, absl::StrCat(field, ": ", message));
+      return absl::Status(done[k].status().code(), absl::StrCat(field, ": ", message));
+    }
     out.members.push_back(std::move(*done[k]));
   }
   std::vector<double> stack_times(times.begin(), times.end());
   for (size_t k = 0; k < stack_times.size(); ++k)
     if (!std::isfinite(stack_times[k])) stack_times[k] = double(k);
+  // StackFamily wants the flat members side by side: lend them and take them back.
   flats.reserve(members.size());
-  for (const SurfaceReformation& m : out.members) flats.push_back(m.flat);
+  for (SurfaceReformation& m : out.members) flats.push_back(std::move(m.flat));
   auto stacked = StackFamily(flats, stack_times, stack);
+  for (size_t k = 0; k < flats.size(); ++k) out.members[k].flat = std::move(flats[k]);
   if (!stacked.ok()) return stacked.status();
   out.stacked = std::move(*stacked);
   out.stack = StackMesh(out.stacked.members, stack_times);

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "absl/strings/str_cat.h"
+#include "common/reform/family_members.h"
 #include "common/status/field_violation.h"
 
 namespace clearflow::reform {
@@ -135,12 +136,9 @@ absl::Status Validate(std::span<const mesh::PolyData> members, std::span<const d
       return status::InvalidField(absl::StrCat("times[", k, "]"),
                                   absl::StrCat("must be finite, got ", times[k]));
   for (size_t k = 0; k < members.size(); ++k) {
-    if (members[k].points.size() != members[0].points.size())
-      return status::InvalidField(
-          absl::StrCat("members[", k, "]"),
-          absl::StrCat("must have as many points as members[0] (one per path "
-                       "line): got ",
-                       members[k].points.size(), ", members[0] has ", members[0].points.size()));
+    if (absl::Status s = CheckMemberPoints(k, members[k].points.size(), members[0].points.size());
+        !s.ok())
+      return s;
     if (const mesh::DataArray* a = members[k].FindPointArray("alive");
         a && (a->components < 1 || a->NumTuples() != members[k].NumPoints()))
       return status::InvalidField(absl::StrCat("members[", k, "].point_data['alive']"),

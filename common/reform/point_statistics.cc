@@ -9,6 +9,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "common/reform/family_members.h"
 #include "common/reform/map_jacobian.h"
 #include "common/status/field_violation.h"
 
@@ -74,12 +75,9 @@ absl::StatusOr<PointStatistics> ComputePointStatistics(std::span<const mesh::Pol
                                                        std::string_view scalar) {
   std::vector<ScalarSource> sources;
   for (size_t k = 0; k < members.size(); ++k) {
-    if (members[k].points.size() != members[0].points.size())
-      return status::InvalidField(
-          absl::StrCat("members[", k, "]"),
-          absl::StrCat("must have as many points as members[0] (one per path "
-                       "line): got ",
-                       members[k].points.size(), ", members[0] has ", members[0].points.size()));
+    if (absl::Status s = CheckMemberPoints(k, members[k].points.size(), members[0].points.size());
+        !s.ok())
+      return s;
     absl::StatusOr<ScalarSource> s = Resolve(members[k], k, scalar);
     if (!s.ok()) return s.status();
     sources.push_back(*s);

@@ -34,14 +34,6 @@ constexpr uint32_t kMaxTensorLines = 10'000;
 constexpr size_t kMaxMembers = 1'000;
 constexpr size_t kDefaultBoxPlots = 400;
 
-// "sessions/S/objects/7[/...]" or "sessions/S/families/2" -> "sessions/S" (the strand a call
-// on it runs on); "" for any other shape (the store then names what is wrong).
-std::string_view SessionOfName(std::string_view name) {
-  for (std::string_view infix : {"/objects/", "/families/"})
-    if (const size_t at = name.find(infix); at != std::string_view::npos) return name.substr(0, at);
-  return {};
-}
-
 absl::StatusOr<reform::ReformParams> ParamsFromProto(const v1::ReformParams& p,
                                                      const std::string& field) {
   reform::ReformParams params;
@@ -81,8 +73,6 @@ double SurfaceTime(const mesh::PolyData& surface) {
 absl::StatusOr<reform::SurfaceReformation> ReformObject(const mesh::PolyData& surface,
                                                         const reform::ReformParams& params,
                                                         const std::string& field) {
-  if (surface.triangles.empty())
-    return status::InvalidField(field, "has no triangles: only a surface can be reformed");
   auto r = reform::ReformWithFigures(surface, params);
   if (r.ok()) return r;
   const std::string message(r.status().message());
@@ -93,15 +83,10 @@ absl::StatusOr<reform::SurfaceReformation> ReformObject(const mesh::PolyData& su
 
 // common/reform names a family's members "members[k]"; the request calls them objects[k].
 absl::Status AsObjectsField(const absl::Status& s) {
-  const absl::string_view message = s.message();
-  const size_t close = message.find(']');
-  if (s.code() != absl::StatusCode::kInvalidArgument || !absl::StartsWith(message, "members[") ||
-      close == absl::string_view::npos)
-    return s;
-  const std::string field = absl::StrCat("objects", message.substr(7, close - 6));
-  absl::string_view rest = message.substr(close + 1);
-  if (absl::StartsWith(rest, ": ")) rest.remove_prefix(2);
-  return status::InvalidField(field, std::string(rest), absl::StrCat(field, ": ", rest));
+  const std::vector<status::FieldViolation> violations = status::FieldViolationsOf(s);
+  if (violations.empty() || !absl::StartsWith(violations[0].field, "members[")) return s;
+  return status::InvalidField(absl::StrCat("objects", violations[0].field.substr(7)),
+                              violations[0].description);
 }
 
 // The per-point metric tensor of a reformed surface from its arrays (metric_tensor.h).
@@ -159,21 +144,6 @@ absl::StatusOr<std::vector<std::shared_ptr<const SessionObject>>> ResolveMembers
   return members;
 }
 
-// Members of one family share their vertices (the same path lines, in the same order).
-absl::Status CheckCorresponding(const std::vector<std::shared_ptr<const SessionObject>>& members) {
-  for (size_t k = 1; k < members.size(); ++k)
-    if (members[k]->geometry.points.size() != members[0]->geometry.points.size() ||
-        members[k]->geometry.triangles.size() != members[0]->geometry.triangles.size())
-      return status::InvalidField(
-          absl::StrCat("objects[", k, "]"),
-          absl::StrCat("has ", members[k]->geometry.points.size(), " points and ",
-                       members[k]->geometry.triangles.size(), " triangles, objects[0] ",
-                       members[0]->geometry.points.size(), " and ",
-                       members[0]->geometry.triangles.size(),
-                       ": a family's members share their vertices (time surfaces of one call)"));
-  return absl::OkStatus();
-}
-
 struct StatisticsResult {
   mesh::PolyData glyphs;
   double mean_variance = 0, mean_iqr = 0;
@@ -192,6 +162,8 @@ absl::StatusOr<StatisticsResult> FamilyStatistics(
   auto stats = reform::ComputePointStatistics(surfaces, statistic);
   if (!stats.ok()) {
     const std::string message(stats.status().message());
+    if (absl::Status renamed = AsObjectsField(stats.status()); renamed != stats.status())
+      return renamed;  // members of different point counts
     // A member without the array is the request's mistake (a name the family lacks).
     if (stats.status().code() == absl::StatusCode::kInvalidArgument ||
         stats.status().code() == absl::StatusCode::kNotFound)
@@ -296,15 +268,10 @@ grpc::Status ClearFlowServiceImpl::ReformFamily(grpc::ServerContext* context,
       stack_params.spacing_per_time = request->spacing_per_time();
     }
     ASSIGN_OR_RETURN(auto members, ResolveMembers(sessions_, request->objects()));
-    RETURN_IF_ERROR(CheckCorresponding(members));
     if (!request->statistic().empty() && request->reference() >= members.size())
       return status::InvalidField("reference", absl::StrCat("must be below the ", members.size(),
                                                             " members, got ",
                                                             request->reference()));
-    for (size_t k = 0; k < members.size(); ++k)
-      if (members[k]->geometry.triangles.empty())
-        return status::InvalidField(absl::StrCat("objects[", k, "]"),
-                                    "has no triangles: only a surface can be reformed");
     std::vector<const mesh::PolyData*> surfaces;
     std::vector<double> times;
     for (const auto& m : members) {
@@ -364,8 +331,7 @@ grpc::Status ClearFlowServiceImpl::ComputeFamilyStatistics(
                  if (request->statistic().empty())
                    return status::InvalidField("statistic", "must name a point array");
                  ASSIGN_OR_RETURN(auto members, ResolveMembers(sessions_, request->objects()));
-                 RETURN_IF_ERROR(CheckCorresponding(members));
-                 ASSIGN_OR_RETURN(StatisticsResult stats,
+                              ASSIGN_OR_RETURN(StatisticsResult stats,
                                   FamilyStatistics(members, request->statistic(),
                                                    request->reference(), request->glyph_stride()));
                  response->set_glyphs(stats.glyphs.verts.size());

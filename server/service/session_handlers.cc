@@ -21,13 +21,6 @@ void ToProto(const SessionInfo& info, v1::Session& out) {
   out.set_bytes(info.bytes);
 }
 
-// "sessions/S/objects/O" -> "sessions/S", the strand an object's calls run on ("" for a
-// malformed name: the store's lookup then answers INVALID_ARGUMENT).
-std::string_view SessionOf(std::string_view object) {
-  const size_t slash = object.find("/objects/");
-  return slash == std::string_view::npos ? std::string_view() : object.substr(0, slash);
-}
-
 }  // namespace
 
 absl::StatusOr<std::string> ClearFlowServiceImpl::MaybeStore(const std::string& session,
@@ -92,7 +85,7 @@ grpc::Status ClearFlowServiceImpl::ListObjects(grpc::ServerContext* context,
 grpc::Status ClearFlowServiceImpl::GetObjectGeometry(grpc::ServerContext* context,
                                                      const v1::GetObjectGeometryRequest* request,
                                                      grpc::ServerWriter<v1::FileChunk>* writer) {
-  return Serve(context, {"GetObjectGeometry", SessionOf(request->name()), ""}, nullptr,
+  return Serve(context, {"GetObjectGeometry", SessionOfName(request->name()), ""}, nullptr,
                [&](Call& call) -> absl::Status {
     ASSIGN_OR_RETURN(auto object, sessions_.GetObject(request->name()));
     RETURN_IF_ERROR(call.Stage("encode", 0, 0.5));
@@ -105,7 +98,7 @@ grpc::Status ClearFlowServiceImpl::GetObjectGeometry(grpc::ServerContext* contex
 grpc::Status ClearFlowServiceImpl::DeleteObject(grpc::ServerContext* context,
                                                 const v1::DeleteObjectRequest* request,
                                                 v1::DeleteResponse* response) {
-  return Serve(context, {"DeleteObject", SessionOf(request->name()), ""}, response,
+  return Serve(context, {"DeleteObject", SessionOfName(request->name()), ""}, response,
                [&](Call&) { return sessions_.DeleteObject(request->name()); });
 }
 

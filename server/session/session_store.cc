@@ -25,6 +25,12 @@ std::string SessionOfObject(absl::string_view object) {
 
 }  // namespace
 
+std::string_view SessionOfName(std::string_view name) {
+  for (std::string_view infix : {"/objects/", "/families/"})
+    if (const size_t at = name.find(infix); at != std::string_view::npos) return name.substr(0, at);
+  return {};
+}
+
 size_t PolyDataBytes(const mesh::PolyData& poly) {
   size_t bytes = poly.points.size() * sizeof(math::Vec3f) +
                  (poly.line_offsets.size() + poly.line_connectivity.size()) * sizeof(int64_t) +

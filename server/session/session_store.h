@@ -11,6 +11,7 @@
 #include <mutex>
 #include <random>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "absl/status/statusor.h"
@@ -109,6 +110,10 @@ class SessionStore {
   size_t total_bytes_ = 0;
   std::mt19937_64 rng_;
 };
+
+// "sessions/S/objects/7[/...]" or "sessions/S/families/2" -> "sessions/S": the strand a call
+// on that name runs on; "" for any other shape (the store's lookup then says what is wrong).
+std::string_view SessionOfName(std::string_view name);
 
 // Bytes of a PolyData's buffers, for the budgets.
 size_t PolyDataBytes(const mesh::PolyData& poly);

@@ -255,6 +255,10 @@ TEST(SessionStoreTest, DerivedObjectsKeepTheOrdinalsAndReplaceThemselves) {
   EXPECT_EQ((*list)[2]->name, first + "/reformed");
   EXPECT_EQ((*list)[2]->ordinal, (*list)[0]->ordinal);
 
+  // Every name shape resolves to its session's strand.
+  EXPECT_EQ(SessionOfName(first + "/reformed"), s);
+  EXPECT_EQ(SessionOfName(*family), s);
+  EXPECT_EQ(SessionOfName("sessions/x"), "");
   ExpectError(store.AddDerivedObject(s + "/objects/9", "reformed", "", "", Line(2)).status(),
               absl::StatusCode::kNotFound, {"not found"});
   // The budget counts a replacement's net growth: 9,000 bytes per session.

@@ -7,6 +7,9 @@
 #include <iostream>
 #include <mutex>
 
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
 #include "client/cpp/cli/api_names.h"
 #include "common/status/field_violation.h"
 
@@ -119,6 +122,20 @@ int Fail(const absl::Status& status) {
     case absl::StatusCode::kNotFound: return 3;
     default: return 1;
   }
+}
+
+absl::StatusOr<std::vector<std::pair<double, double>>> ParseControlPoints(
+    const std::string& points, const std::string& flag, const std::string& spec) {
+  std::vector<std::pair<double, double>> out;
+  for (const absl::string_view point : absl::StrSplit(points, ',')) {
+    const std::vector<std::string> va = absl::StrSplit(point, '=');
+    double value = 0, opacity = 0;
+    if (va.size() != 2 || !absl::SimpleAtod(va[0], &value) || !absl::SimpleAtod(va[1], &opacity))
+      return absl::InvalidArgumentError(absl::StrCat(flag, " '", spec, "': control point '", point,
+                                                     "' is not VALUE=OPACITY"));
+    out.emplace_back(value, opacity);
+  }
+  return out;
 }
 
 absl::Status WriteFile(const std::string& path, const std::string& bytes) {

@@ -4,6 +4,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -66,6 +67,11 @@ void SetJsonErrors(bool json);
 // "field_violations": [{"field", "description"}], "quota_violations": [{"subject",
 // "description"}]} (the lists only when not empty).
 int Fail(const absl::Status& status);
+
+// "v0=a0,v1=a1,..." (a transfer function's control points, value = opacity) into pairs; an
+// error quotes `spec` (the whole option value) after `flag` and names the bad point.
+absl::StatusOr<std::vector<std::pair<double, double>>> ParseControlPoints(
+    const std::string& points, const std::string& flag, const std::string& spec);
 
 // Writes bytes to a file; an error names the path.
 absl::Status WriteFile(const std::string& path, const std::string& bytes);

@@ -54,13 +54,9 @@ absl::StatusOr<v1::GlyphAttributeLayout> ParseRelevance(const std::string& text)
   if (!attribute.ok()) return attribute.status();
   layout.set_attribute(*attribute);
   layout.set_detector(parts[1]);
-  for (const absl::string_view point : absl::StrSplit(parts[2], ',')) {
-    const std::vector<std::string> va = absl::StrSplit(point, '=');
-    double value = 0, opacity = 0;
-    if (va.size() != 2 || !absl::SimpleAtod(va[0], &value) || !absl::SimpleAtod(va[1], &opacity)) {
-      return absl::InvalidArgumentError(absl::StrCat("--relevance '", text, "': control point '", point,
-                                                     "' is not VALUE=OPACITY"));
-    }
+  auto points = ParseControlPoints(parts[2], "--relevance", text);
+  if (!points.ok()) return points.status();
+  for (const auto& [value, opacity] : *points) {
     v1::TransferFunctionPoint* p = layout.mutable_relevance()->add_points();
     p->set_value(value);
     p->set_opacity(opacity);

@@ -8,7 +8,6 @@
 #include <iostream>
 
 #include "absl/strings/match.h"
-#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "client/cpp/cli/cli_context.h"
@@ -62,12 +61,9 @@ absl::Status ParseOpacityBy(const std::string& text, v1::RenderItem* item) {
     return absl::InvalidArgumentError(absl::StrCat(
         "--opacity-by '", text, "': expected ARRAY:v0=a0,v1=a1,... (e.g. vorticity_magnitude:0=0.05,2=0.8)"));
   item->set_opacity_by(parts[0]);
-  for (const absl::string_view point : absl::StrSplit(parts[1], ',')) {
-    const std::vector<std::string> va = absl::StrSplit(point, '=');
-    double value = 0, opacity = 0;
-    if (va.size() != 2 || !absl::SimpleAtod(va[0], &value) || !absl::SimpleAtod(va[1], &opacity))
-      return absl::InvalidArgumentError(
-          absl::StrCat("--opacity-by '", text, "': control point '", point, "' is not VALUE=OPACITY"));
+  auto points = ParseControlPoints(parts[1], "--opacity-by", text);
+  if (!points.ok()) return points.status();
+  for (const auto& [value, opacity] : *points) {
     item->add_opacity_points(value);
     item->add_opacity_points(opacity);
   }

@@ -13,12 +13,8 @@
 namespace clearflow::reform {
 namespace {
 
-Eigen::Matrix2d Rotation(double degrees) {
-  const double a = degrees * std::numbers::pi / 180;
-  Eigen::Matrix2d r;
-  r << std::cos(a), -std::sin(a), std::sin(a), std::cos(a);
-  return r;
-}
+using testing::Rotation;
+
 
 // An asymmetric flat member (an L-ish grid with a bump), so no rigid motion or reflection
 // maps it onto itself.

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <vector>
 
 #include <Eigen/Core>
@@ -12,6 +13,15 @@
 #include "common/mesh/poly_data.h"
 
 namespace clearflow::reform::testing {
+
+// A rotation of the plane by `degrees` counter-clockwise.
+inline Eigen::Matrix2d Rotation(double degrees) {
+  const double a = degrees * std::numbers::pi / 180;
+  Eigen::Matrix2d r;
+  r << std::cos(a), -std::sin(a), std::sin(a), std::cos(a);
+  return r;
+}
+
 
 // Quads (i, j)-(i + 1, j + 1) split along that diagonal, counter-clockwise seen from +z (for
 // the grid) or from outside (for the cylinder).

@@ -10,12 +10,8 @@
 namespace clearflow::reform {
 namespace {
 
-Eigen::Matrix2d Rotation(double degrees) {
-  const double a = degrees * std::numbers::pi / 180;
-  Eigen::Matrix2d r;
-  r << std::cos(a), -std::sin(a), std::sin(a), std::cos(a);
-  return r;
-}
+using testing::Rotation;
+
 
 TEST(DecomposeMetric, SortsEigenvaluesAndFixesTheEigenvectorSign) {
   const MetricEigen d = DecomposeMetric(Eigen::Vector2d(1, 4).asDiagonal());
