@@ -44,11 +44,16 @@ clearflow_common_library(glyphs PUBLIC_DEPS clearflow::derived clearflow::field)
 # for the constant ARAP matrix (factorised once per surface).
 clearflow_common_library(reform PUBLIC_DEPS clearflow::mesh clearflow::math clearflow::status
                          PRIVATE_DEPS OpenMP::OpenMP_CXX)
+# Hierarchical splitting of self-occluded surfaces (Paper C): occlusion complexity by ray
+# queries (the visibility library's Embree scene), exact iso-line cuts, the splitting tree and
+# its exploded view.
+clearflow_common_library(splitting PUBLIC_DEPS clearflow::mesh clearflow::status clearflow::view
+                         PRIVATE_DEPS clearflow::visibility OpenMP::OpenMP_CXX)
 
 # Everything in common/, for the server and tools.
 add_library(clearflow_common INTERFACE)
 target_link_libraries(clearflow_common INTERFACE clearflow::field clearflow::mesh clearflow::io
                       clearflow::derived clearflow::analytic clearflow::integrate
                       clearflow::surface clearflow::view clearflow::visibility clearflow::glyphs
-                      clearflow::reform)
+                      clearflow::reform clearflow::splitting)
 add_library(clearflow::common ALIAS clearflow_common)
