@@ -304,6 +304,12 @@ absl::StatusOr<v1::ReformSurfaceResponse> ClearFlowClient::ReformSurface(
       &v1::ClearFlowService::Stub::ReformSurface, request);
 }
 
+absl::StatusOr<v1::SplitSurfaceResponse> ClearFlowClient::SplitSurface(
+    const v1::SplitSurfaceRequest& request) {
+  return Unary<v1::SplitSurfaceRequest, v1::SplitSurfaceResponse>(
+      &v1::ClearFlowService::Stub::SplitSurface, request);
+}
+
 absl::StatusOr<v1::ReformFamilyResponse> ClearFlowClient::ReformFamily(
     const v1::ReformFamilyRequest& request) {
   return Unary<v1::ReformFamilyRequest, v1::ReformFamilyResponse>(

@@ -101,6 +101,8 @@ class ClearFlowClient {
   absl::StatusOr<v1::ReformFamilyResponse> ReformFamily(const v1::ReformFamilyRequest& request);
   absl::StatusOr<v1::ComputeFamilyStatisticsResponse> ComputeFamilyStatistics(
       const v1::ComputeFamilyStatisticsRequest& request);
+  // Hierarchical splitting (split.proto).
+  absl::StatusOr<v1::SplitSurfaceResponse> SplitSurface(const v1::SplitSurfaceRequest& request);
   // Opens the interactive stream (the deadline applies to the whole stream).
   std::unique_ptr<InteractStream> Interact();
   // Uploads .vtp bytes into a session as an object.

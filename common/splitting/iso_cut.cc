@@ -9,15 +9,13 @@
 namespace clearflow::splitting {
 namespace {
 
-// The parent's points followed by the crossings, with every array extended
-// alike.
+// The parent's points followed by the crossings, with every array extended alike.
 struct Extended {
-  SurfacePiece points;                            // no triangles
-  std::unordered_map<uint64_t, int64_t> crossing; // edge key -> new point
+  SurfacePiece points;                             // no triangles
+  std::unordered_map<uint64_t, int64_t> crossing;  // edge key -> new point
   int64_t n0 = 0;
 
-  int64_t Crossing(int64_t a, int64_t b, const std::vector<double> &f, double c,
-                   int cut_array) {
+  int64_t Crossing(int64_t a, int64_t b, const std::vector<double>& f, double c, int cut_array) {
     if (a > b)
       std::swap(a, b);
     const uint64_t key = uint64_t(a) * uint64_t(n0) + uint64_t(b);
@@ -27,18 +25,16 @@ struct Extended {
     // a and b lie strictly on opposite sides, so s is in (0, 1).
     const double s = (c - f[size_t(a)]) / (f[size_t(b)] - f[size_t(a)]);
     const int64_t id = int64_t(points.points.size());
-    points.points.push_back((1 - s) * points.points[size_t(a)] +
-                            s * points.points[size_t(b)]);
+    points.points.push_back((1 - s) * points.points[size_t(a)] + s * points.points[size_t(b)]);
     for (size_t k = 0; k < points.arrays.size(); ++k) {
-      PieceArray &arr = points.arrays[k];
+      PieceArray& arr = points.arrays[k];
       const int m = arr.components;
       for (int j = 0; j < m; ++j) {
-        const double va = arr.values[size_t(a * m + j)],
-                     vb = arr.values[size_t(b * m + j)];
+        const double va = arr.values[size_t(a * m + j)], vb = arr.values[size_t(b * m + j)];
         arr.values.push_back(int(k) == cut_array ? c : (1 - s) * va + s * vb);
       }
       if (arr.name == "normals" && m == 3) {
-        double *v = &arr.values[size_t(id * 3)];
+        double* v = &arr.values[size_t(id * 3)];
         const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
         if (len > 0)
           for (int j = 0; j < 3; ++j)
@@ -50,17 +46,16 @@ struct Extended {
   }
 };
 
-// Fan- (or shorter-diagonal-) triangulates a convex polygon of 3 or 4 points in
-// order.
-void AddPolygon(const std::vector<int64_t> &poly, const SurfacePiece &pts,
-                std::vector<std::array<int64_t, 3>> *out) {
+// Fan- (or shorter-diagonal-) triangulates a convex polygon of 3 or 4 points in order.
+void AddPolygon(const std::vector<int64_t>& poly, const SurfacePiece& pts,
+                std::vector<std::array<int64_t, 3>>* out) {
   if (poly.size() < 3)
     return;
   if (poly.size() == 3) {
     out->push_back({poly[0], poly[1], poly[2]});
     return;
   }
-  const auto &P = pts.points;
+  const auto& P = pts.points;
   const double d02 = (P[size_t(poly[0])] - P[size_t(poly[2])]).squaredNorm();
   const double d13 = (P[size_t(poly[1])] - P[size_t(poly[3])]).squaredNorm();
   if (d02 <= d13) {
@@ -72,12 +67,10 @@ void AddPolygon(const std::vector<int64_t> &poly, const SurfacePiece &pts,
   }
 }
 
-// The piece made of `triangles` over the extended points: used points only, in
-// order.
-SurfacePiece Compact(const SurfacePiece &ext,
-                     const std::vector<std::array<int64_t, 3>> &triangles) {
+// The piece made of `triangles` over the extended points: used points only, in order.
+SurfacePiece Compact(const SurfacePiece& ext, const std::vector<std::array<int64_t, 3>>& triangles) {
   std::vector<int64_t> remap(ext.points.size(), -1);
-  for (const auto &t : triangles)
+  for (const auto& t : triangles)
     for (int64_t v : t)
       remap[size_t(v)] = 0;
   SurfacePiece out;
@@ -88,10 +81,9 @@ SurfacePiece Compact(const SurfacePiece &ext,
       out.points.push_back(ext.points[v]);
     }
   out.triangles.reserve(triangles.size());
-  for (const auto &t : triangles)
-    out.triangles.push_back(
-        {remap[size_t(t[0])], remap[size_t(t[1])], remap[size_t(t[2])]});
-  for (const PieceArray &a : ext.arrays) {
+  for (const auto& t : triangles)
+    out.triangles.push_back({remap[size_t(t[0])], remap[size_t(t[1])], remap[size_t(t[2])]});
+  for (const PieceArray& a : ext.arrays) {
     PieceArray b{a.name, a.components, {}};
     b.values.reserve(size_t(next) * size_t(a.components));
     for (size_t v = 0; v < remap.size(); ++v)
@@ -103,22 +95,18 @@ SurfacePiece Compact(const SurfacePiece &ext,
   return out;
 }
 
-} // namespace
+}  // namespace
 
-absl::StatusOr<IsoCut> CutAlongIsoLine(const SurfacePiece &piece,
-                                       std::string_view array, double c) {
+absl::StatusOr<IsoCut> CutAlongIsoLine(const SurfacePiece& piece, std::string_view array, double c) {
   const int index = piece.Find(array);
   if (index < 0 || piece.arrays[size_t(index)].components != 1)
-    return absl::InvalidArgumentError(absl::StrCat(
-        "the surface has no scalar point array '", std::string(array), "'"));
-  if (!std::isfinite(c))
     return absl::InvalidArgumentError(
-        absl::StrCat("cut value must be finite, got ", c));
-  const std::vector<double> &f = piece.arrays[size_t(index)].values;
+        absl::StrCat("the surface has no scalar point array '", std::string(array), "'"));
+  if (!std::isfinite(c))
+    return absl::InvalidArgumentError(absl::StrCat("cut value must be finite, got ", c));
+  const std::vector<double>& f = piece.arrays[size_t(index)].values;
   const int64_t n = piece.NumPoints();
-  auto side = [&](int64_t v) {
-    return f[size_t(v)] < c ? -1 : (f[size_t(v)] > c ? 1 : 0);
-  };
+  auto side = [&](int64_t v) { return f[size_t(v)] < c ? -1 : (f[size_t(v)] > c ? 1 : 0); };
 
   Extended ext;
   ext.points.points = piece.points;
@@ -126,12 +114,10 @@ absl::StatusOr<IsoCut> CutAlongIsoLine(const SurfacePiece &piece,
   ext.n0 = n;
   std::vector<std::array<int64_t, 3>> below, above;
   std::vector<std::array<int64_t, 2>> segments;
-  // Edges lying on the iso-line (both ends at c): on the cut only where a
-  // triangle of each side meets there, so each is kept once, and never along
-  // the surface's own boundary.
-  std::map<std::pair<int64_t, int64_t>, int>
-      on_edges; // bit 1: below side, bit 2: above side
-  for (const auto &tri : piece.triangles) {
+  // Edges lying on the iso-line (both ends at c): on the cut only where a triangle of each side
+  // meets there, so each is kept once, and never along the surface's own boundary.
+  std::map<std::pair<int64_t, int64_t>, int> on_edges;  // bit 1: below side, bit 2: above side
+  for (const auto& tri : piece.triangles) {
     const int s[3] = {side(tri[0]), side(tri[1]), side(tri[2])};
     const bool has_below = s[0] < 0 || s[1] < 0 || s[2] < 0;
     const bool has_above = s[0] > 0 || s[1] > 0 || s[2] > 0;
@@ -145,8 +131,7 @@ absl::StatusOr<IsoCut> CutAlongIsoLine(const SurfacePiece &piece,
       }
       continue;
     }
-    // The triangle's boundary with its crossings inserted, in order; then each
-    // side's polygon.
+    // The triangle's boundary with its crossings inserted, in order; then each side's polygon.
     std::vector<int64_t> ring;
     std::vector<int> ring_side;
     for (int k = 0; k < 3; ++k) {
@@ -172,7 +157,7 @@ absl::StatusOr<IsoCut> CutAlongIsoLine(const SurfacePiece &piece,
     if (on.size() == 2)
       segments.push_back({on[0], on[1]});
   }
-  for (const auto &[edge, sides] : on_edges)
+  for (const auto& [edge, sides] : on_edges)
     if (sides == 3)
       segments.push_back({edge.first, edge.second});
 
@@ -188,8 +173,7 @@ absl::StatusOr<IsoCut> CutAlongIsoLine(const SurfacePiece &piece,
   std::vector<bool> used(segments.size(), false);
   std::unordered_map<int64_t, int64_t> curve_index;
   auto curve_point = [&](int64_t v) {
-    auto [it, fresh] =
-        curve_index.emplace(v, int64_t(out.curve_points.points.size()));
+    auto [it, fresh] = curve_index.emplace(v, int64_t(out.curve_points.points.size()));
     if (fresh)
       out.curve_points.points.push_back(ext.points.points[size_t(v)]);
     return it->second;
@@ -207,20 +191,17 @@ absl::StatusOr<IsoCut> CutAlongIsoLine(const SurfacePiece &piece,
       if (next == SIZE_MAX)
         break;
       used[next] = true;
-      const int64_t w =
-          segments[next][0] == v ? segments[next][1] : segments[next][0];
-      out.length +=
-          (ext.points.points[size_t(w)] - ext.points.points[size_t(v)]).norm();
+      const int64_t w = segments[next][0] == v ? segments[next][1] : segments[next][0];
+      out.length += (ext.points.points[size_t(w)] - ext.points.points[size_t(v)]).norm();
       line.push_back(curve_point(w));
       v = w;
     }
     if (line.size() >= 2)
       out.polylines.push_back(std::move(line));
   };
-  // Open chains start at an end (a point of one segment); what is left are
-  // closed loops.
+  // Open chains start at an end (a point of one segment); what is left are closed loops.
   std::vector<int64_t> ends;
-  for (const auto &[v, list] : at)
+  for (const auto& [v, list] : at)
     if (list.size() == 1)
       ends.push_back(v);
   std::sort(ends.begin(), ends.end());
@@ -231,9 +212,9 @@ absl::StatusOr<IsoCut> CutAlongIsoLine(const SurfacePiece &piece,
       walk(segments[i][0]);
   // The curve's arrays, in the order its points were met.
   std::vector<int64_t> source(out.curve_points.points.size());
-  for (const auto &[v, k] : curve_index)
+  for (const auto& [v, k] : curve_index)
     source[size_t(k)] = v;
-  for (const PieceArray &a : ext.points.arrays) {
+  for (const PieceArray& a : ext.points.arrays) {
     PieceArray b{a.name, a.components, {}};
     for (int64_t v : source)
       for (int j = 0; j < a.components; ++j)
@@ -243,11 +224,11 @@ absl::StatusOr<IsoCut> CutAlongIsoLine(const SurfacePiece &piece,
   return out;
 }
 
-mesh::PolyData CurveToPolyData(const IsoCut &cut) {
+mesh::PolyData CurveToPolyData(const IsoCut& cut) {
   mesh::PolyData out = PieceToPolyData(cut.curve_points);
-  for (const auto &line : cut.polylines)
+  for (const auto& line : cut.polylines)
     out.AddLine(line);
   return out;
 }
 
-} // namespace clearflow::splitting
+}  // namespace clearflow::splitting

@@ -10,17 +10,15 @@
 
 namespace clearflow::splitting {
 
-absl::StatusOr<VisibilitySummary>
-MeasureVisibility(std::span<const mesh::PolyData> surfaces, int views,
-                  int width, int height, const OperationControl *control) {
+absl::StatusOr<VisibilitySummary> MeasureVisibility(std::span<const mesh::PolyData> surfaces, int views,
+                                                    int width, int height, const OperationControl* control) {
   if (surfaces.empty())
     return absl::InvalidArgumentError("no surfaces to measure");
   if (views < 1 || views > 1000)
-    return absl::InvalidArgumentError(
-        absl::StrCat("views must be in [1, 1000], got ", views));
+    return absl::InvalidArgumentError(absl::StrCat("views must be in [1, 1000], got ", views));
   if (width < 8 || width > 4096 || height < 8 || height > 4096)
-    return absl::InvalidArgumentError(absl::StrCat(
-        "width and height must be in [8, 4096], got ", width, "x", height));
+    return absl::InvalidArgumentError(
+        absl::StrCat("width and height must be in [8, 4096], got ", width, "x", height));
   std::vector<std::string> names;
   std::vector<visibility::SceneItem> items;
   for (size_t i = 0; i < surfaces.size(); ++i)
@@ -29,19 +27,17 @@ MeasureVisibility(std::span<const mesh::PolyData> surfaces, int views,
     items.push_back({names[i], &surfaces[i]});
   visibility::SceneOptions options;
   options.curves = visibility::CurveMode::kSkip;
-  absl::StatusOr<visibility::RayScene> scene =
-      visibility::RayScene::Build(items, options);
+  absl::StatusOr<visibility::RayScene> scene = visibility::RayScene::Build(items, options);
   if (!scene.ok())
     return scene.status();
   std::vector<visibility::ViewFigures> figures;
-  for (const view::ViewAngles &a : view::FibonacciViews(views)) {
+  for (const view::ViewAngles& a : view::FibonacciViews(views)) {
     view::Camera camera;
     camera.azimuth_deg = a.azimuth_deg;
     camera.elevation_deg = a.elevation_deg;
-    camera.FitToBounds(scene->fit_lo(), scene->fit_hi(),
-                       float(width) / float(height));
-    absl::StatusOr<visibility::ViewFigures> f = visibility::ComputeViewFigures(
-        *scene, camera, width, height, nullptr, control);
+    camera.FitToBounds(scene->fit_lo(), scene->fit_hi(), float(width) / float(height));
+    absl::StatusOr<visibility::ViewFigures> f =
+        visibility::ComputeViewFigures(*scene, camera, width, height, nullptr, control);
     if (!f.ok())
       return f.status();
     figures.push_back(std::move(*f));
@@ -52,7 +48,7 @@ MeasureVisibility(std::span<const mesh::PolyData> surfaces, int views,
   out.width = width;
   out.height = height;
   double seen = 0;
-  for (const visibility::ItemFigures &item : mean.items) {
+  for (const visibility::ItemFigures& item : mean.items) {
     out.area += item.area;
     seen += item.visible_area;
   }
@@ -63,4 +59,4 @@ MeasureVisibility(std::span<const mesh::PolyData> surfaces, int views,
   return out;
 }
 
-} // namespace clearflow::splitting
+}  // namespace clearflow::splitting

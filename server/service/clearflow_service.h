@@ -104,6 +104,9 @@ class ClearFlowServiceImpl final
   grpc::Status ComputeFamilyStatistics(grpc::ServerContext* context,
                                        const v1::ComputeFamilyStatisticsRequest* request,
                                        v1::ComputeFamilyStatisticsResponse* response) override;
+  // split_handler.cc: hierarchical splitting of a session surface (common/splitting).
+  grpc::Status SplitSurface(grpc::ServerContext* context, const v1::SplitSurfaceRequest* request,
+                            v1::SplitSurfaceResponse* response) override;
   // operation_handlers.cc. Served on gRPC's threads, not the pool: a watcher must not wait
   // behind the job it watches.
   grpc::Status WatchOperation(grpc::ServerContext* context,

@@ -45,6 +45,8 @@ v1::ObjectKind ObjectKindFromName(std::string_view kind) {
       {"tensor_lines", v1::OBJECT_KIND_TENSOR_LINES},
       {"stack", v1::OBJECT_KIND_STACK},
       {"statistics", v1::OBJECT_KIND_STATISTICS},
+      {"split_piece", v1::OBJECT_KIND_SPLIT_PIECE},
+      {"cut_curve", v1::OBJECT_KIND_CUT_CURVE},
   };
   return Lookup(kKinds, kind, v1::OBJECT_KIND_UNSPECIFIED);
 }

@@ -33,6 +33,8 @@ std::string ObjectKindName(v1::ObjectKind kind) {
     case v1::OBJECT_KIND_TENSOR_LINES: return "tensor_lines";
     case v1::OBJECT_KIND_STACK: return "stack";
     case v1::OBJECT_KIND_STATISTICS: return "statistics";
+    case v1::OBJECT_KIND_SPLIT_PIECE: return "split_piece";
+    case v1::OBJECT_KIND_CUT_CURVE: return "cut_curve";
     default: return "unknown";
   }
 }

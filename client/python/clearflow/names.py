@@ -31,6 +31,8 @@ _KINDS = {
     pb.OBJECT_KIND_TENSOR_LINES: "tensor_lines",
     pb.OBJECT_KIND_STACK: "stack",
     pb.OBJECT_KIND_STATISTICS: "statistics",
+    pb.OBJECT_KIND_SPLIT_PIECE: "split_piece",
+    pb.OBJECT_KIND_CUT_CURVE: "cut_curve",
 }
 _FORMATS = {
     pb.DATASET_FORMAT_BUILTIN: "builtin",
