@@ -71,6 +71,41 @@ class FamilyTest(unittest.TestCase):
             for m in sl.members + tl.members + ss.members:
                 self.assertIn(m.object, names)
 
+    def test_split_a_stream_surface(self):
+        """Session.split: the tree of a rolled stream surface, walked from the root; pieces
+        that tile their parents, session objects for every node, the CLI's keys."""
+        with self.client.session() as s:
+            surface = s.stream_surface("builtin/abc", (1, 2, 3.14159), (5, 2, 3.14159), length=12)
+            tree = s.split(surface.object, levels=2, views=8)
+            self.assertEqual(set(tree.to_dict()), {"nodes", "leaves", "exploded", "pivot",
+                                                   "seconds", "stage_seconds", "visibility"})
+            self.assertIsNone(tree.root.parent)
+            self.assertGreaterEqual(len(tree.nodes), 3)
+            walked = list(tree.walk())
+            self.assertEqual(sorted(n.id for n in walked), [n.id for n in tree.nodes])
+            for node in walked:
+                kids = tree.children(node)
+                if node.cut is None:
+                    self.assertEqual(kids, [])
+                    self.assertIn(node.id, tree.leaves)
+                    continue
+                self.assertIn(node.cut.kind, ("streamline", "timeline"))
+                self.assertAlmostEqual(sum(k.area for k in kids) / node.area, 1.0, places=9)
+                self.assertEqual([tree.parent(k).id for k in kids], [node.id, node.id])
+            names = {o.name for o in s.objects()}
+            for node in tree.nodes:
+                self.assertIn(node.object, names)
+            # Every leaf moved apart, then every cut (one per inner node) drawn on both sides.
+            inner = [n for n in tree.nodes if n.cut is not None]
+            self.assertEqual(len(tree.exploded), len(tree.leaves) + len(inner))
+            self.assertGreater(tree.visibility["after"]["visible_area_fraction"], 0)
+            with self.assertRaises(clearflow.ClearFlowError) as e:
+                s.split(surface.object, levels=17)
+            self.assertEqual(e.exception.fields, ["levels"])
+            with self.assertRaises(clearflow.ClearFlowError) as e:
+                s.split(surface.object, cuts="diagonals")
+            self.assertEqual(e.exception.code, Code.INVALID_ARGUMENT)
+
     def test_reform_a_family_of_time_surfaces(self):
         """Session.reform / reform_family: time surfaces with a sampled attribute and a family
         name; every member laid flat (a vertical strip is developable: nearly isometric),

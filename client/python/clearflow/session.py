@@ -6,7 +6,7 @@
 """
 from typing import List, Optional
 
-from clearflow import names, params, reform, results, visibility
+from clearflow import names, params, reform, results, split, visibility
 from clearflow.results import ObjectInfo, SessionInfo
 from clearflow.v1 import clearflow_service_pb2 as pb
 
@@ -127,6 +127,24 @@ class Session:
         names the field for a disconnected, closed or non-manifold surface."""
         return reform.reform_result(self._client._call("ReformSurface", reform.reform_request(
             obj, iterations, tolerance, tensor_lines, keep_geometry)))
+
+    def split(self, obj, levels: Optional[int] = None, cuts: str = "both", pivot=None,
+              min_complexity: Optional[float] = None, explode: Optional[float] = None,
+              candidates: int = 0, views: int = 0, visibility: bool = True,
+              keep_geometry: bool = False) -> "split.SplitTree":
+        """SplitSurface: cuts a surface of this session (with q and time arrays: a stream or
+        path surface, or a piece of an earlier split) along the streamline (cuts="streamlines")
+        or time line ("timelines", "both") of highest mean occlusion complexity times area
+        ratio, recursively to `levels` (None = 3, 0 = the root alone). The complexity of a point
+        is the crossings of the surface between it and `pivot` (None = the box centre), each
+        weighted by |cos|. A piece stops below `min_complexity` (None = 0) or when no cut
+        scores above 0. The exploded view moves the leaves apart (`explode` None = 1: the
+        two sides of each cut just clear of each other). Every node's piece, cut curve and
+        exploded copy become session objects ("{object}/split/node_{id}", ...). Returns a
+        SplitTree (the keys of `clearflow --json split`; walk(), children(), parent())."""
+        return split.split_result(self._client._call("SplitSurface", split.split_request(
+            obj, levels, cuts, pivot, min_complexity, explode, candidates, views, visibility,
+            keep_geometry)), visibility)
 
     def reform_family(self, objects, iterations: int = 0, tolerance: float = 0.0,
                       spacing: Optional[float] = None, spacing_per_time: Optional[float] = None,
