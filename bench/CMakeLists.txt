@@ -54,3 +54,8 @@ target_compile_definitions(reform_bench PRIVATE CLEARFLOW_SHARED_DIR="${PROJECT_
 # (the issue's "under 2 s on both cores").
 clearflow_add_bench(reform_family_bench SOURCES reform_family_bench.cc
                     LIBS clearflow::reform OpenMP::OpenMP_CXX)
+
+# Hierarchical splitting (Paper C): complexity field + best cut, and a three-level split, on a
+# ~100k-triangle scroll and any stream surface .vtp given (1 and all threads).
+clearflow_add_bench(split_bench SOURCES split_bench.cc LIBS clearflow::splitting clearflow::io OpenMP::OpenMP_CXX)
+target_include_directories(split_bench PRIVATE ${PROJECT_SOURCE_DIR})
