@@ -172,6 +172,36 @@ PY
   cf render --session "$session" --item "$tornado/reformed:velocity_tangential_ratio:Greens" --legend \
      --azimuth -90 --elevation 89.9 --ortho --out "$out/reform_tornado_tangential_ratio.png" | sed 's/^/  /'
 } >>"$summary" || echo "  (reformation pictures unavailable: see $out/server.log)" >>"$summary"
+# Hierarchical splitting (Paper C, the thesis' Figs. 4.5-4.7 and 5.5): a stream surface of the
+# embedded tornado that winds round the funnel and hides its own inner turns, cut three levels
+# deep along its own streamlines and time lines where it occludes itself most. Pictures of each
+# stage (split/stage_K.png: the cuts as tubes in their own colours, green, cyan, purple, ...,
+# the pieces moved apart, coloured by time), every piece and cut as .vtp, the tree
+# (split/tree.json = split.json) and the visibility before/after over 26 views.
+roll="$(cf --json stream-surface builtin/tornado --seed-line 0.35,0.5,0.1:0.65,0.5,0.1 --length 3 \
+        --step 0.01 --seed-points 31 --session "$session" |
+        /usr/bin/python3 -c 'import json,sys; print(json.load(sys.stdin)["object"])')"
+cf --json split "$roll" --session "$session" --levels 3 --explode 1 --out-dir "$out/split" >"$out/split.json"
+{
+  echo
+  echo "Hierarchical splitting (split.json, split/):"
+  /usr/bin/python3 - "$out/split.json" <<'PY'
+import json, sys
+t = json.load(open(sys.argv[1]))
+nodes = t["nodes"]
+print(f"  tornado stream surface ({nodes[0]['triangles']:,} triangles): {len(nodes)} nodes,"
+      f" {len(t['leaves'])} leaves in {t['seconds']:.2f} s (complexity"
+      f" {t['stage_seconds']['complexity']:.2f} s, cut search {t['stage_seconds']['search']:.2f} s)")
+for n in nodes:
+    what = (f"cut along the {n['cut']['kind']} {n['cut']['value']:.4g} ({n['cut']['color']},"
+            f" score {n['cut']['score']:.3f})" if n["cut"] else f"leaf ({n['stop']})")
+    print(f"  {'  ' * n['depth']}node {n['id']}: area {n['area']:.3f}, complexity"
+          f" {n['mean_complexity']:.3f}, {what}")
+b, a = t["visibility"]["before"], t["visibility"]["after"]
+print(f"  visible area {b['visible_area_fraction']:.3f} -> {a['visible_area_fraction']:.3f}, depth"
+      f" complexity {b['depth_complexity_mean']:.2f} -> {a['depth_complexity_mean']:.2f} (26 views)")
+PY
+} >>"$summary"
 cf session-delete "$session"
 
 kill -TERM "$server_pid"; wait "$server_pid" 2>/dev/null || true

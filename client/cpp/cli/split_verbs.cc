@@ -27,6 +27,7 @@ struct SplitOptions {
   bool no_visibility = false;
   std::string out_dir;
   std::string color_by = "time";
+  uint32_t width = 1024, height = 768;
 };
 
 // The cut colours of Figs. 5.5-5.6, in the order the cuts were made (then round again).
@@ -93,7 +94,7 @@ json TreeJson(const v1::SplitSurfaceResponse& r, bool with_visibility) {
 // A scene of pieces coloured by an array and cut curves as tubes in their own colours.
 absl::Status RenderScene(CliContext& c, const std::string& session, const std::vector<std::string>& pieces,
                          const std::vector<std::pair<std::string, int>>& cuts, const std::string& color_by,
-                         const v1::SplitSurfaceResponse& r, const std::string& path) {
+                         const v1::SplitSurfaceResponse& r, const SplitOptions& o, const std::string& path) {
   v1::RenderRequest request;
   request.set_session(session);
   for (size_t k = 0; k < pieces.size(); ++k) {
@@ -116,8 +117,8 @@ absl::Status RenderScene(CliContext& c, const std::string& session, const std::v
   }
   request.mutable_camera()->set_azimuth_deg(35);
   request.mutable_camera()->set_elevation_deg(30);
-  request.set_width(1024);
-  request.set_height(768);
+  request.set_width(o.width);
+  request.set_height(o.height);
   auto rendered = c.Client().Render(request);
   if (!rendered.ok())
     return absl::Status(rendered.status().code(), absl::StrCat(path, ": ", rendered.status().message()));
@@ -155,7 +156,7 @@ absl::Status WriteOutDir(CliContext& c, const SplitOptions& o, const v1::SplitSu
   std::vector<std::pair<std::string, int>> root_cut;
   if (!r.nodes().empty() && r.nodes(0).has_cut()) root_cut.push_back({r.nodes(0).cut().object(), 0});
   if (!r.nodes().empty())
-    RETURN_IF_ERROR(RenderScene(c, o.session, {r.nodes(0).object()}, root_cut, o.color_by, r,
+    RETURN_IF_ERROR(RenderScene(c, o.session, {r.nodes(0).object()}, root_cut, o.color_by, r, o,
                                     (dir / "stage_0.png").string()));
   for (const v1::SplitStage& s : r.stages()) {
     std::vector<std::pair<std::string, int>> cuts;
@@ -163,7 +164,7 @@ absl::Status WriteOutDir(CliContext& c, const SplitOptions& o, const v1::SplitSu
       const uint32_t node = uint32_t(std::stoul(cut.substr(cut.rfind('_') + 1)));
       cuts.push_back({cut, order.at(node)});
     }
-    RETURN_IF_ERROR(RenderScene(c, o.session, {s.pieces().begin(), s.pieces().end()}, cuts, o.color_by, r,
+    RETURN_IF_ERROR(RenderScene(c, o.session, {s.pieces().begin(), s.pieces().end()}, cuts, o.color_by, r, o,
                                     (dir / absl::StrCat("stage_", s.depth(), ".png")).string()));
   }
   std::vector<std::string> pieces(r.exploded().begin(), r.exploded().begin() + r.leaves_size());
@@ -172,10 +173,10 @@ absl::Status WriteOutDir(CliContext& c, const SplitOptions& o, const v1::SplitSu
     cuts.push_back({r.exploded(k), order.at(r.exploded_cut_nodes(k - r.leaves_size()))});
   int deepest = 0;
   for (const v1::SplitNodeInfo& n : r.nodes()) deepest = std::max(deepest, int(n.depth()));
-  RETURN_IF_ERROR(RenderScene(c, o.session, pieces, cuts, o.color_by, r, (dir / "exploded.png").string()));
+  RETURN_IF_ERROR(RenderScene(c, o.session, pieces, cuts, o.color_by, r, o, (dir / "exploded.png").string()));
   if (deepest > 0)
     RETURN_IF_ERROR(
-        RenderScene(c, o.session, pieces, cuts, o.color_by, r, (dir / absl::StrCat("stage_", deepest, ".png")).string()));
+        RenderScene(c, o.session, pieces, cuts, o.color_by, r, o, (dir / absl::StrCat("stage_", deepest, ".png")).string()));
   return absl::OkStatus();
 }
 
@@ -257,6 +258,8 @@ void AddSplitVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs) {
   command->add_option("--views", o->views, "views of the before/after visibility figures (default 26)");
   command->add_flag("--no-visibility", o->no_visibility, "skip the before/after visibility figures");
   command->add_option("--color-by", o->color_by, "the array the pictures colour the pieces by (default time)");
+  command->add_option("--width", o->width, "width of the pictures in pixels (default 1024)");
+  command->add_option("--height", o->height, "height of the pictures in pixels (default 768)");
   command->add_option("--out-dir", o->out_dir,
                       "write node_ID.vtp, cut_ID.vtp, exploded_*.vtp, tree.json and the pictures stage_K.png "
                       "(the tree after K levels of cuts, pieces apart) and exploded.png");
