@@ -173,6 +173,8 @@ class ClearFlowServiceImpl final
                             Call* call = nullptr);
   absl::Status HandleVisibility(const v1::ComputeVisibilityRequest& request,
                                 v1::ComputeVisibilityResponse& response, Call* call = nullptr);
+  // SplitSurface's work, also run by Interact for a live split (call may be null).
+  absl::Status HandleSplit(const v1::SplitSurfaceRequest& request, v1::SplitSurfaceResponse& response, Call* call);
   absl::Status HandleGlyphs(const v1::ComputeGlyphsRequest& request, v1::ComputeGlyphsResponse& response,
                             Call* call = nullptr);
   // family_handlers.cc; `control` may be null.

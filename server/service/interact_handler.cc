@@ -88,6 +88,7 @@ std::string RecipeField(const v1::LiveObject& object) {
     case v1::LiveObject::kPathlines: return "pathlines";
     case v1::LiveObject::kPathSurface: return "path_surface";
     case v1::LiveObject::kGlyphs: return "glyphs";
+    case v1::LiveObject::kSplit: return "split";
     default: return "recipe";
   }
 }
@@ -473,6 +474,8 @@ CallLabels LiveLabels(const v1::LiveObject& object, const std::string& session) 
       return {"InteractLivePathSurface", session, object.path_surface().dataset()};
     case v1::LiveObject::kGlyphs:
       return {"InteractLiveGlyphs", session, object.glyphs().dataset()};
+    case v1::LiveObject::kSplit:
+      return {"InteractLiveSplit", session, ""};
     case v1::LiveObject::RECIPE_NOT_SET: break;
   }
   return {"InteractLive", session, ""};
@@ -532,10 +535,27 @@ grpc::ServerBidiReactor<v1::InteractRequest, v1::Frame>* ClearFlowServiceImpl::I
         RETURN_IF_ERROR(HandleGlyphs(request, response, &call));
         return response.object();
       }
+      case v1::LiveObject::kSplit: {
+        v1::SplitSurfaceRequest request = object.split();
+        if (SessionOfName(request.object()) != session)
+          return status::InvalidField("split.object",
+                                      absl::StrCat("'", request.object(), "' is not in the stream's session ", session));
+        request.set_omit_geometry(true);
+        request.set_skip_visibility(true);
+        request.set_stages(false);
+        v1::SplitSurfaceResponse response;
+        RETURN_IF_ERROR(HandleSplit(request, response, &call));
+        if (object.split_exploded()) return response.exploded_all();
+        if (object.split_node() >= uint32_t(response.nodes_size()))
+          return status::InvalidField("split_node", absl::StrCat("must name a node of the tree, [0, ",
+                                                                 response.nodes_size() - 1, "], got ",
+                                                                 object.split_node()));
+        return response.nodes(int(object.split_node())).object();
+      }
       case v1::LiveObject::RECIPE_NOT_SET: break;
     }
     return absl::InvalidArgumentError(
-        "recipe is required: streamlines, stream_surface, pathlines, path_surface or glyphs");
+        "recipe is required: streamlines, stream_surface, pathlines, path_surface, glyphs or split");
   };
   // ... as a request of its own, on the worker pool on the session's strand (RunRequest): a
   // live recomputation waits for the unary calls of its session that came before it (and they

@@ -193,6 +193,61 @@ TEST_F(LiveInteractE2eTest, BadLiveObjectsEndTheStreamNamingTheField) {
   EXPECT_TRUE(stream->Finish().ok());
 }
 
+// A live split shows any node of the tree, or the exploded leaves, and a change of the tree's
+// parameters recomputes it; a node outside the tree ends the stream naming split_node.
+TEST_F(LiveInteractE2eTest, LiveSplitShowsAnyNode) {
+  v1::ComputeStreamSurfaceRequest surface;
+  surface.set_session(session_);
+  surface.set_dataset("builtin/abc");
+  surface.mutable_seed_start()->set_x(1), surface.mutable_seed_start()->set_y(2);
+  surface.mutable_seed_start()->set_z(3.14159);
+  surface.mutable_seed_end()->set_x(5), surface.mutable_seed_end()->set_y(2);
+  surface.mutable_seed_end()->set_z(3.14159);
+  surface.set_arc_length(12);
+  surface.set_omit_geometry(true);
+  auto made = client_->ComputeStreamSurface(surface);
+  ASSERT_TRUE(made.ok()) << made.status();
+  v1::LiveObject live;
+  live.set_id("tree");
+  live.mutable_split()->set_object(made->object());
+  live.mutable_split()->set_levels(2);
+  live.set_split_node(1);
+  auto request = [&](uint64_t id, bool with_live) {
+    v1::InteractRequest r = Request(id, with_live ? &live : nullptr, false);
+    v1::RenderItem* item = r.add_items();
+    item->set_object("live/tree");
+    item->set_color_by("time");
+    return r;
+  };
+  {
+    auto stream = client_->Interact();
+    const v1::Frame first = Step(*stream, request(1, true));
+    EXPECT_EQ(Recomputed(first), std::vector<std::string>{"tree"});
+    EXPECT_FALSE(first.png().empty());
+    // The same recipe costs nothing; another node or the exploded view recomputes.
+    EXPECT_TRUE(Recomputed(Step(*stream, request(2, true))).empty());
+    live.set_split_exploded(true);
+    const v1::Frame exploded = Step(*stream, request(3, true));
+    EXPECT_EQ(Recomputed(exploded), std::vector<std::string>{"tree"});
+    EXPECT_NE(exploded.png(), first.png());
+    stream->WritesDone();
+    v1::Frame frame;
+    EXPECT_FALSE(stream->Read(&frame));
+    EXPECT_TRUE(stream->Finish().ok());
+  }
+  {
+    live.set_split_exploded(false);
+    live.set_split_node(99);
+    auto stream = client_->Interact();
+    stream->Write(request(1, true));
+    v1::Frame frame;
+    EXPECT_FALSE(stream->Read(&frame));
+    const absl::Status s = stream->Finish();
+    EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument) << s;
+    EXPECT_NE(s.message().find("split_node"), std::string::npos) << s;
+  }
+}
+
 TEST_F(LiveInteractE2eTest, CliStepsScriptChangesParameters) {
   const std::string steps = (dir_ / "steps.txt").string();
   std::ofstream(steps) << "# a stream surface in the ABC flow; a camera move; a moved seed\n"

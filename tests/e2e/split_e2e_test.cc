@@ -142,6 +142,11 @@ TEST_F(SplitE2eTest, BadRequestsNameTheirField) {
   ASSERT_EQ(root.at("nodes").size(), 1u);
   EXPECT_EQ(root.at("nodes")[0].at("stop"), "levels");
   EXPECT_TRUE(root.at("nodes")[0].at("cut").is_null());
+  // The pivot given is the one used; a non-finite one is refused by the CLI before sending.
+  const json pivoted = CliJson({"split", surface, "--session", s, "--levels", "1", "--no-visibility", "--pivot", "3,2,3.5"});
+  EXPECT_EQ(pivoted.at("pivot"), json::array({3.0, 2.0, 3.5}));
+  EXPECT_NE(Cli({"split", surface, "--session", s, "--pivot", "nan,0,0"}).exit_code, 0);
+  EXPECT_NE(Cli({"split", surface, "--session", s, "--cuts", "diagonals"}).exit_code, 0);
   // Still serving.
   EXPECT_GE(CliJson({"split", surface, "--session", s, "--levels", "1", "--no-visibility"}).at("nodes").size(), 1u);
 }

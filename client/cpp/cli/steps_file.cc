@@ -22,6 +22,12 @@ struct LiveSpec {
   std::string preset = "box";
   double threshold = NAN;
   uint32_t stride = 0;
+  // kind=split: the surface (a session object), the tree's parameters and what is shown.
+  std::string object;
+  uint32_t levels = 3, node = 0;
+  double explode = 1;
+  bool exploded = false;
+  std::string cuts = "both";
 };
 
 struct ScriptState {
@@ -35,6 +41,17 @@ struct ScriptState {
 v1::LiveObject ToLiveObject(const LiveSpec& l, bool ribbons) {
   v1::LiveObject o;
   o.set_id("live");
+  if (l.kind == "split") {
+    v1::SplitSurfaceRequest* r = o.mutable_split();
+    r->set_object(l.object);
+    r->set_levels(l.levels);
+    r->set_explode(l.explode);
+    r->set_cuts(l.cuts == "streamlines" ? v1::SPLIT_CUTS_STREAMLINES
+                                        : (l.cuts == "timelines" ? v1::SPLIT_CUTS_TIMELINES : v1::SPLIT_CUTS_BOTH));
+    o.set_split_node(l.node);
+    o.set_split_exploded(l.exploded);
+    return o;
+  }
   if (l.kind == "glyphs") {
     v1::ComputeGlyphsRequest* r = o.mutable_glyphs();
     r->set_dataset(l.dataset);
@@ -122,9 +139,9 @@ absl::Status ApplyChange(absl::string_view key, absl::string_view value, ScriptS
   LiveSpec& l = st.live;
   if (k == "kind") {
     if (v != "streamlines" && v != "stream-surface" && v != "pathlines" && v != "path-surface" &&
-        v != "glyphs")
+        v != "glyphs" && v != "split")
       return absl::InvalidArgumentError(absl::StrCat(
-          "kind='", v, "': expected streamlines, stream-surface, pathlines, path-surface or glyphs"));
+          "kind='", v, "': expected streamlines, stream-surface, pathlines, path-surface, glyphs or split"));
     st.has_live = true;
     l.kind = v;
     return absl::OkStatus();
@@ -153,6 +170,19 @@ absl::Status ApplyChange(absl::string_view key, absl::string_view value, ScriptS
   if (k == "seed-time") return number(&l.seed_time);
   if (k == "threshold") return number(&l.threshold);
   if (k == "stride") return count(&l.stride);
+  if (k == "object") return l.object = v, absl::OkStatus();
+  if (k == "levels") return count(&l.levels);
+  if (k == "node") return l.exploded = false, count(&l.node);
+  if (k == "explode") return number(&l.explode);
+  if (k == "show") {
+    if (v != "exploded") return absl::InvalidArgumentError(absl::StrCat("show='", v, "': expected exploded"));
+    return l.exploded = true, absl::OkStatus();
+  }
+  if (k == "cuts") {
+    if (v != "streamlines" && v != "timelines" && v != "both")
+      return absl::InvalidArgumentError(absl::StrCat("cuts='", v, "': expected streamlines, timelines or both"));
+    return l.cuts = v, absl::OkStatus();
+  }
   if (k == "preset") {
     if (v != "box" && v != "manifold")
       return absl::InvalidArgumentError(absl::StrCat("preset='", v, "': expected box or manifold"));
@@ -162,7 +192,8 @@ absl::Status ApplyChange(absl::string_view key, absl::string_view value, ScriptS
   return absl::InvalidArgumentError(absl::StrCat(
       "unknown key '", k, "' (camera: azimuth elevation zoom; style: color-by color-map "
       "opacity; live object: kind dataset rake count seed seed-line seed-points length "
-      "time-step seed-time step max-steps; glyphs: preset threshold stride)"));
+      "time-step seed-time step max-steps; glyphs: preset threshold stride; split: object levels "
+      "cuts explode node show=exploded)"));
 }
 
 // The items of the scene: the --item ones, then the live object's, styled as the script says.

@@ -22,6 +22,9 @@ namespace clearflow::cli {
 //            seed=x,y,z (moves the rake's / seed line's midpoint there)
 //            seed-line=x0,y0,z0:x1,y1,z1 seed-points=N length=L (surfaces)
 //            time-step=K (field step) seed-time=T (path lines / surfaces) step=H max-steps=N
+//            kind=glyphs: preset=box|manifold threshold=T stride=N
+//            kind=split object=SESSION_OBJECT levels=N cuts=streamlines|timelines|both explode=F
+//              node=ID (the node shown, default 0 = the root) or show=exploded (the leaves apart)
 //   style of the live item (or of the first --item without a live object):
 //            color-by=ARRAY color-map=NAME opacity=F
 
