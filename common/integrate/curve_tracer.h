@@ -6,6 +6,12 @@
 //       x' = x + h/6 (k1 + 2 k2 + 2 k3 + k4)  (classic Runge-Kutta, Butcher 2008).
 // RK45: Dormand & Prince (1980) 5(4) pair with FSAL; error = h |sum (b_i - b*_i) k_i|.
 // g(x) = s u(x) for StepUnit::kTime and s u(x)/|u(x)| for kLength (s = +-1 the direction).
+// Time: in kTime a step of h is h of time. In kLength (LengthModeTime::kQuadrature) the time
+// is the last component of the augmented system y = (x, t), dy/ds = (g(x), w(x)) with
+// w = 1/|u|, integrated by the same stages: RK4 stage times t + s h/2 w1, t + s h/2 w2,
+// t + s h w3 and dt = h/6 (w1 + 2 w2 + 2 w3 + w4); RK45 with its a_ij / b_i (its error
+// control stays on x). The w_i come from the samples the position needs anyway.
+// kVtkStartSpeed: dt = h w(x_n) for the whole step (VTK's rule).
 #pragma once
 
 #include <algorithm>
@@ -33,14 +39,19 @@ inline Termination TerminationFromOutcome(SampleOutcome o) {
 template <class Field>
 class CurveTracer {
  public:
-  CurveTracer(const Field& field, const IntegratorParams& params) : field_(field), p_(params) {
+  CurveTracer(const Field& field, const IntegratorParams& params)
+      : field_(field),
+        p_(params),
+        quad_(params.step_unit == StepUnit::kLength &&
+              params.length_time == LengthModeTime::kQuadrature) {
     if constexpr (requires(Vec3* lo, Vec3* hi) { field.Bounds(lo, hi); })
       has_box_ = field.Bounds(&box_lo_, &box_hi_);
   }
 
   struct StepOut {
     Vec3 x;
-    Vec3 u;  // velocity at x
+    Vec3 u;          // velocity at x
+    double dt = 0.0;  // the step's integration time, >= 0 (the curve's time moves by sign dt)
   };
   // Between two steps of one curve: the current vertex, the step proposal and the limits.
   // Trace() is Start, then Plan / Step / Finish until one of them names a termination; the
@@ -56,6 +67,8 @@ class CurveTracer {
     Termination time_reason = Termination::kMaxTime;
     int64_t steps = 0;
     // The planned step (Plan): size, conversion to time and length, the limit it ends at.
+    // time_per_unit is exact in kTime and kVtkStartSpeed, a prediction with kQuadrature (the
+    // step's time is known after the step: see LandOnTimeLimit).
     double step = 0.0;
     double planned = 0.0;
     double time_per_unit = 1.0;
@@ -127,7 +140,8 @@ class CurveTracer {
     if (s->steps >= p_.max_steps) return Stop(Termination::kMaxSteps, why);
     ++s->steps;
     const bool length_mode = p_.step_unit == StepUnit::kLength;
-    // Time per step unit: 1 in time mode, 1/|u(x_n)| in length mode (VTK's rule).
+    // Time per step unit: 1 in time mode, 1/|u(x_n)| in length mode (VTK's rule; with
+    // kQuadrature the prediction the limits are planned with).
     s->time_per_unit = length_mode ? 1.0 / s->speed : 1.0;
     s->len_per_unit = length_mode ? 1.0 : s->speed;
     double step = s->h;
@@ -175,7 +189,8 @@ class CurveTracer {
   // Ends a step: on a failed step, bisects down to the boundary (end_on_boundary) and ends
   // the curve there; otherwise emits the new vertex and checks stagnation and the limits.
   template <class Sink>
-  bool Finish(State* s, SampleOutcome o, const StepOut& out, Sink& sink, Termination* why) const {
+  bool Finish(State* s, SampleOutcome o, const StepOut& step_out, Sink& sink,
+              Termination* why) const {
     CurveVertex& cur = s->cur;
     const double sign = s->sign;
     const double time_per_unit = s->time_per_unit;
@@ -196,7 +211,9 @@ class CurveTracer {
       return false;
     }
     if (s->step < s->planned) s->clipped = false;  // RK45 shrank the clipped step
-    Emit(cur, sign, out, s->step * time_per_unit, sink);
+    StepOut out = step_out;
+    if (quad_) LandOnTimeLimit(s, &out);
+    Emit(s, out, sink);
     s->speed = cur.velocity.norm();
     if (!(s->speed > p_.terminal_speed) || s->speed == 0.0)
       return Stop(Termination::kStagnation, why);
@@ -241,7 +258,7 @@ class CurveTracer {
   // Emits the last inside probe and ends the curve (why = the failed step's reason).
   template <class Sink>
   void BisectEnd(State* s, Sink& sink, Termination* why) const {
-    if (s->have_best) Emit(s->cur, s->sign, s->best, s->lo * s->time_per_unit, sink);
+    if (s->have_best) Emit(s, s->best, sink);
     s->bisect_it = -1;
     *why = s->bisect_why;
   }
@@ -250,6 +267,9 @@ class CurveTracer {
   // Probes of one boundary search: bisection alone needs log2(step / tolerance) (~16 for the
   // bench's 0.05 / 1e-6); the predicted probes of ProbeStep usually need 3-4.
   static constexpr int kMaxProbes = 96;
+  // Redos of a kQuadrature step that must end on the time limit (LandOnTimeLimit): each
+  // shrinks the time mismatch by a factor ~h |grad w| / w, so 2-3 reach rounding.
+  static constexpr int kMaxTimeRedos = 4;
 
   void StartBisection(State* s, SampleOutcome o) const {
     s->bisect_why = TerminationFromOutcome(o);
@@ -287,13 +307,69 @@ class CurveTracer {
     return false;
   }
 
+  // The integration time left before the curve's time limit.
+  static double RemainingTime(const State& s) {
+    return s.time_limit - std::abs(s.cur.time - s.t0);
+  }
+
+  // kQuadrature: a step's time is known only once it is taken, so a step planned to end on
+  // the time limit (with the start speed's prediction, Plan) ends a little before or after it,
+  // and an unclipped one may pass it. Such a step is redone with its size rescaled by
+  // remaining / dt (a secant step through h = 0: dt is nearly proportional to h, and each
+  // redo multiplies the mismatch by ~h |grad w| / w) until its time is within elapsed_eps of
+  // the limit or kMaxTimeRedos are spent; the curve then ends on the limit (clip =
+  // time_reason) and dt is set to the remaining time, so no vertex passes the limit by more
+  // than rounding (the label absorbs what mismatch is left, ~1e-9 of the step's time in the
+  // worst case). Only the last step of a time-limited curve pays for the redos. A redo that
+  // fails (a sample outside the valid domain) keeps the last inside attempt: past the limit,
+  // its time is clipped; short of it, the curve goes on and its next step finds the boundary.
+  // A redo is never longer than the length limit allows; one that stops there ends the curve
+  // on the length limit instead.
+  void LandOnTimeLimit(State* s, StepOut* out) const {
+    const double remaining = RemainingTime(*s);
+    const bool planned_on_limit = s->clipped && s->clip == s->time_reason;
+    if (!planned_on_limit && out->dt <= remaining) return;
+    const double max_h = (p_.max_length - std::abs(s->cur.arc_length)) / s->len_per_unit;
+    double h = s->step;
+    bool failed = false;
+    for (int it = 0; it < kMaxTimeRedos && std::abs(out->dt - remaining) > s->elapsed_eps;
+         ++it) {
+      if (!(out->dt > 0.0)) break;
+      const double h_new = std::min(h * (remaining / out->dt), max_h);
+      if (!(h_new > 0.0) || h_new == h) break;
+      StepOut trial;
+      const SampleOutcome o =
+          p_.method == Method::kRK4
+              ? Rk4(s->cur, s->sign, h_new, s->time_per_unit, &trial)
+              : Dp45(s->cur, s->sign, h_new, s->time_per_unit, &trial, nullptr);
+      if (o != SampleOutcome::kInside) {
+        failed = true;
+        break;
+      }
+      h = h_new;
+      *out = trial;
+    }
+    s->step = h;
+    if (out->dt < remaining - s->elapsed_eps && (failed || h >= max_h)) {
+      s->clipped = h >= max_h;
+      s->clip = s->clipped ? Termination::kMaxLength : Termination::kNone;
+      return;
+    }
+    out->dt = remaining;
+    s->clipped = true;
+    s->clip = s->time_reason;
+  }
+
   template <class Sink>
-  void Emit(CurveVertex& cur, double sign, const StepOut& s, double dt, Sink& sink) const {
-    const double seg = (s.x - cur.position).norm();
-    cur.arc_length += sign * seg;
-    cur.time += sign * dt;
-    cur.position = s.x;
-    cur.velocity = s.u;
+  void Emit(State* s, const StepOut& out, Sink& sink) const {
+    CurveVertex& cur = s->cur;
+    const double seg = (out.x - cur.position).norm();
+    cur.arc_length += s->sign * seg;
+    // kQuadrature: a bisection probe (a shorter step than a planned one) may still pass the
+    // limit by the prediction's error; no vertex reports a time beyond it.
+    cur.time += s->sign * (quad_ ? std::min(out.dt, RemainingTime(*s)) : out.dt);
+    cur.position = out.x;
+    cur.velocity = out.u;
     sink(static_cast<const CurveVertex&>(cur));
   }
 
@@ -301,6 +377,28 @@ class CurveTracer {
     if (p_.step_unit == StepUnit::kTime) return sign * u;
     const double n = u.norm();
     return n > 0.0 ? Vec3((sign / n) * u) : Vec3::Zero();
+  }
+  // Direction(u, sign) in *k (bit for bit: sign * (1/n) == sign / n for sign = +-1), and the
+  // time per arc length w = 1/|u| there (kLength; 0 where u = 0, which a stage can meet only
+  // at a stagnation point: the time then does not grow across that stage).
+  [[gnu::always_inline]] double Slope(const Vec3& u, double sign, Vec3* k) const {
+    if (p_.step_unit == StepUnit::kTime) {
+      *k = sign * u;
+      return 1.0;
+    }
+    const double n = u.norm();
+    if (!(n > 0.0)) {
+      *k = Vec3::Zero();
+      return 0.0;
+    }
+    const double w = 1.0 / n;
+    *k = (sign * w) * u;
+    return w;
+  }
+  // The time offset of a stage at step fraction `hh` (= a h) whose time weight is `w` (the
+  // stage's sum a_ij w_j): s hh w with kQuadrature; else the fixed-rate `dt_fixed` (= a dt).
+  [[gnu::always_inline]] double StageDt(double sign, double hh, double w, double dt_fixed) const {
+    return quad_ ? sign * (hh * w) : dt_fixed;
   }
 
   SampleOutcome Rk4(const CurveVertex& c, double sign, double h, double time_per_unit,
@@ -324,41 +422,53 @@ class CurveTracer {
       return;
     }
     Vec3 k1[K], k2[K], k3[K], u[K];
-    double dt[K];
+    double dt[K], w1[K], w2[K], w3[K];
     for (int l = 0; l < K; ++l) {
       dt[l] = sign[l] * h[l] * time_per_unit[l];
-      k1[l] = Direction(c[l]->velocity, sign[l]);
-      o[l] = field_(c[l]->position + (0.5 * h[l]) * k1[l], c[l]->time + 0.5 * dt[l], &u[l]);
+      w1[l] = Slope(c[l]->velocity, sign[l], &k1[l]);
+      o[l] = field_(c[l]->position + (0.5 * h[l]) * k1[l],
+                    c[l]->time + StageDt(sign[l], 0.5 * h[l], w1[l], 0.5 * dt[l]), &u[l]);
     }
     for (int l = 0; l < K; ++l) {
       if (o[l] != SampleOutcome::kInside) continue;
-      k2[l] = Direction(u[l], sign[l]);
-      o[l] = field_(c[l]->position + (0.5 * h[l]) * k2[l], c[l]->time + 0.5 * dt[l], &u[l]);
+      w2[l] = Slope(u[l], sign[l], &k2[l]);
+      o[l] = field_(c[l]->position + (0.5 * h[l]) * k2[l],
+                    c[l]->time + StageDt(sign[l], 0.5 * h[l], w2[l], 0.5 * dt[l]), &u[l]);
     }
     for (int l = 0; l < K; ++l) {
       if (o[l] != SampleOutcome::kInside) continue;
-      k3[l] = Direction(u[l], sign[l]);
-      o[l] = field_(c[l]->position + h[l] * k3[l], c[l]->time + dt[l], &u[l]);
+      w3[l] = Slope(u[l], sign[l], &k3[l]);
+      o[l] = field_(c[l]->position + h[l] * k3[l],
+                    c[l]->time + StageDt(sign[l], h[l], w3[l], dt[l]), &u[l]);
     }
     for (int l = 0; l < K; ++l) {
       if (o[l] != SampleOutcome::kInside) continue;
-      const Vec3 k4 = Direction(u[l], sign[l]);
+      Vec3 k4;
+      const double w4 = Slope(u[l], sign[l], &k4);
       out[l].x = c[l]->position + (h[l] / 6.0) * (k1[l] + 2.0 * (k2[l] + k3[l]) + k4);
-      o[l] = field_(out[l].x, c[l]->time + dt[l], &out[l].u);
+      out[l].dt = Rk4Dt(h[l], time_per_unit[l], w1[l], w2[l], w3[l], w4);
+      o[l] = field_(out[l].x, c[l]->time + sign[l] * out[l].dt, &out[l].u);
     }
   }
 
-  // Rk4N for a field that samples K lanes at once (time-independent: FrozenField): the
-  // same expressions, each stage's K sample points handed over together.
+  // RK4's step time: the quadrature h/6 (w1 + 2 (w2 + w3) + w4), or h x the fixed rate.
+  [[gnu::always_inline]] double Rk4Dt(double h, double time_per_unit, double w1, double w2,
+                                      double w3, double w4) const {
+    return quad_ ? (h / 6.0) * (w1 + 2.0 * (w2 + w3) + w4) : h * time_per_unit;
+  }
+
+  // Rk4N for a field that samples K lanes at once (time-independent: FrozenField, so the
+  // stage times are not needed; the step's dt is): the same expressions, each stage's K
+  // sample points handed over together.
   template <int K>
   [[gnu::always_inline]] inline void Rk4Batched(const CurveVertex* const* c, const double* sign,
                                                 const double* h, const double* time_per_unit,
                                                 StepOut* out, SampleOutcome* o) const {
-    (void)time_per_unit;
     Vec3 k1[K], k2[K], k3[K], u[K], x[K];
+    double w1[K], w2[K], w3[K];
     bool active[K];
     for (int l = 0; l < K; ++l) {
-      k1[l] = Direction(c[l]->velocity, sign[l]);
+      w1[l] = Slope(c[l]->velocity, sign[l], &k1[l]);
       x[l] = c[l]->position + (0.5 * h[l]) * k1[l];
       active[l] = true;
     }
@@ -366,22 +476,24 @@ class CurveTracer {
     for (int l = 0; l < K; ++l) {
       active[l] = o[l] == SampleOutcome::kInside;
       if (!active[l]) continue;
-      k2[l] = Direction(u[l], sign[l]);
+      w2[l] = Slope(u[l], sign[l], &k2[l]);
       x[l] = c[l]->position + (0.5 * h[l]) * k2[l];
     }
     field_.template SampleLanes<K>(x, active, u, o);
     for (int l = 0; l < K; ++l) {
       active[l] = o[l] == SampleOutcome::kInside;
       if (!active[l]) continue;
-      k3[l] = Direction(u[l], sign[l]);
+      w3[l] = Slope(u[l], sign[l], &k3[l]);
       x[l] = c[l]->position + h[l] * k3[l];
     }
     field_.template SampleLanes<K>(x, active, u, o);
     for (int l = 0; l < K; ++l) {
       active[l] = o[l] == SampleOutcome::kInside;
       if (!active[l]) continue;
-      const Vec3 k4 = Direction(u[l], sign[l]);
+      Vec3 k4;
+      const double w4 = Slope(u[l], sign[l], &k4);
       out[l].x = c[l]->position + (h[l] / 6.0) * (k1[l] + 2.0 * (k2[l] + k3[l]) + k4);
+      out[l].dt = Rk4Dt(h[l], time_per_unit[l], w1[l], w2[l], w3[l], w4);
       x[l] = out[l].x;
     }
     Vec3 un[K];
@@ -409,25 +521,31 @@ class CurveTracer {
     const double dt = sign * h * time_per_unit;
     const Vec3& x = c.position;
     const double t = c.time;
-    Vec3 u;
-    const Vec3 k1 = Direction(c.velocity, sign);
-    SampleOutcome o = field_(x + h * a21 * k1, t + c2 * dt, &u);
+    Vec3 u, k1, k2, k3, k4, k5, k6;
+    const double w1 = Slope(c.velocity, sign, &k1);
+    SampleOutcome o = field_(x + h * a21 * k1, t + StageDt(sign, h, a21 * w1, c2 * dt), &u);
     if (o != SampleOutcome::kInside) return o;
-    const Vec3 k2 = Direction(u, sign);
-    o = field_(x + h * (a31 * k1 + a32 * k2), t + c3 * dt, &u);
+    const double w2 = Slope(u, sign, &k2);
+    o = field_(x + h * (a31 * k1 + a32 * k2), t + StageDt(sign, h, a31 * w1 + a32 * w2, c3 * dt),
+               &u);
     if (o != SampleOutcome::kInside) return o;
-    const Vec3 k3 = Direction(u, sign);
-    o = field_(x + h * (a41 * k1 + a42 * k2 + a43 * k3), t + c4 * dt, &u);
+    const double w3 = Slope(u, sign, &k3);
+    o = field_(x + h * (a41 * k1 + a42 * k2 + a43 * k3),
+               t + StageDt(sign, h, a41 * w1 + a42 * w2 + a43 * w3, c4 * dt), &u);
     if (o != SampleOutcome::kInside) return o;
-    const Vec3 k4 = Direction(u, sign);
-    o = field_(x + h * (a51 * k1 + a52 * k2 + a53 * k3 + a54 * k4), t + c5 * dt, &u);
+    const double w4 = Slope(u, sign, &k4);
+    o = field_(x + h * (a51 * k1 + a52 * k2 + a53 * k3 + a54 * k4),
+               t + StageDt(sign, h, a51 * w1 + a52 * w2 + a53 * w3 + a54 * w4, c5 * dt), &u);
     if (o != SampleOutcome::kInside) return o;
-    const Vec3 k5 = Direction(u, sign);
-    o = field_(x + h * (a61 * k1 + a62 * k2 + a63 * k3 + a64 * k4 + a65 * k5), t + dt, &u);
+    const double w5 = Slope(u, sign, &k5);
+    o = field_(x + h * (a61 * k1 + a62 * k2 + a63 * k3 + a64 * k4 + a65 * k5),
+               t + StageDt(sign, h, a61 * w1 + a62 * w2 + a63 * w3 + a64 * w4 + a65 * w5, dt),
+               &u);
     if (o != SampleOutcome::kInside) return o;
-    const Vec3 k6 = Direction(u, sign);
+    const double w6 = Slope(u, sign, &k6);
     out->x = x + h * (b1 * k1 + b3 * k3 + b4 * k4 + b5 * k5 + b6 * k6);
-    o = field_(out->x, t + dt, &out->u);  // FSAL: k7 = g(x_new)
+    out->dt = quad_ ? h * (b1 * w1 + b3 * w3 + b4 * w4 + b5 * w5 + b6 * w6) : h * time_per_unit;
+    o = field_(out->x, t + sign * out->dt, &out->u);  // FSAL: k7 = g(x_new)
     if (o != SampleOutcome::kInside) return o;
     if (err) {
       const Vec3 k7 = Direction(out->u, sign);
@@ -471,6 +589,7 @@ class CurveTracer {
 
   const Field& field_;
   const IntegratorParams& p_;
+  bool quad_;  // kLength with LengthModeTime::kQuadrature: time is integrated with x
   bool has_box_ = false;  // the field's domain box (Field::Bounds), for ProbeStep
   Vec3 box_lo_ = Vec3::Zero(), box_hi_ = Vec3::Zero();
 };

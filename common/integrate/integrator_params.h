@@ -15,8 +15,18 @@ enum class Method { kRK4, kRK45 };
 
 // kTime: dx/dt = u, the step is an interval of integration time.
 // kLength: VTK's LENGTH_UNIT. The integrator runs on the normalised field dx/ds = u/|u|, so
-// a step is an arc length, and the integration time grows by step / |u(x_n)| per step.
+// a step is an arc length; the integration time follows LengthModeTime.
 enum class StepUnit { kTime, kLength };
+
+// How a kLength step obtains its integration time.
+//   kQuadrature: integrated with the position, as the augmented system y = (x, t),
+//     dy/ds = (u/|u|, 1/|u|), by the same Runge-Kutta stages (RK4: dt = h/6 (1/|u1| + 2/|u2|
+//     + 2/|u3| + 1/|u4|)): the method's order, no extra field samples. A time-dependent field
+//     is sampled at each stage's own time.
+//   kVtkStartSpeed: vtkStreamTracer's rule, dt = h / |u(x_n)| with the speed at the step's
+//     start (first order: the time drifts from the particle's where the speed varies along
+//     the step); kept to reproduce VTK's output.
+enum class LengthModeTime { kQuadrature, kVtkStartSpeed };
 
 enum class Direction { kForward, kBackward, kBoth };
 
@@ -38,6 +48,7 @@ inline constexpr int64_t kMaxStepsLimit = 1'000'000;
 struct IntegratorParams {
   Method method = Method::kRK4;
   StepUnit step_unit = StepUnit::kTime;
+  LengthModeTime length_time = LengthModeTime::kQuadrature;  // kLength only
   double step_size = 0.01;      // RK4: the step; RK45: the initial step (in step_unit)
   double min_step_size = 1e-5;  // RK45 only (in step_unit)
   double max_step_size = 0.5;   // RK45 only (in step_unit)

@@ -127,29 +127,49 @@ void Zip(const std::vector<int64_t>& L, const std::vector<int64_t>& R, MeshBuild
   }
 }
 
-// Where a particle inserted at q_mid = (q_i + q_i+1) / 2 starts on the previous front. The
-// front is the flow map x(q) sampled at the particles' q (the x members); a Lagrange
-// polynomial in q through up to four particles of the segment (i - 1 .. i + 2) estimates
-// x(q_mid) to O(dq^4), where the chord midpoint cuts the front's corners by |x''| dq^2 / 8 and
-// the surface keeps that error for good (curvature-aware insertion, after Garth et al.
-// 2004). Neighbours whose q spacing differs from this interval's by more than 4x are left
-// out, so that uneven spacing cannot make the polynomial overshoot.
-Vec3 InsertionPoint(const std::vector<Particle>& w, size_t i) {
+// Where and when a particle inserted at q_mid = (q_i + q_i+1) / 2 starts on the previous
+// front. The front is the flow map x(q) sampled at the particles' q (the x members), and
+// their times t(q) (the t members) are as smooth in q; a Lagrange polynomial in q through up to
+// four particles of the segment (i - 1 .. i + 2) estimates both at q_mid to O(dq^4), with the
+// same weights. For x, the chord midpoint would cut the front's corners by |x''| dq^2 / 8 and
+// the surface would keep that error for good (curvature-aware insertion, after Garth et al.
+// 2004). For t: on a time front every particle has the same t, which the interpolation
+// returns bit for bit (it sums weighted differences from the first one); on an arc-length
+// front the neighbours' times differ, and the new particle's t is its own particle's time at
+// this front to O(dq^4). Neighbours whose q spacing differs from this interval's by more
+// than 4x are left out, so that uneven spacing cannot make the polynomial overshoot.
+struct InsertionStencil {
+  size_t lo = 0, hi = 0;  // the particles w[lo..hi] (2 to 4 of them)
+  double weight[4] = {0, 0, 0, 0};
+};
+InsertionStencil InsertionWeights(const std::vector<Particle>& w, size_t i) {
   const double q_mid = 0.5 * (w[i].q + w[i + 1].q);
   const double dq = w[i + 1].q - w[i].q;
   const auto similar = [dq](double gap) { return gap >= 0.25 * dq && gap <= 4.0 * dq; };
-  size_t lo = i, hi = i + 1;
-  if (i > 0 && !w[i].segment_start && similar(w[i].q - w[i - 1].q)) lo = i - 1;
+  InsertionStencil st;
+  st.lo = i;
+  st.hi = i + 1;
+  if (i > 0 && !w[i].segment_start && similar(w[i].q - w[i - 1].q)) st.lo = i - 1;
   if (i + 2 < w.size() && !w[i + 2].segment_start && similar(w[i + 2].q - w[i + 1].q))
-    hi = i + 2;
-  Vec3 x = Vec3::Zero();
-  for (size_t k = lo; k <= hi; ++k) {
+    st.hi = i + 2;
+  for (size_t k = st.lo; k <= st.hi; ++k) {
     double weight = 1.0;
-    for (size_t j = lo; j <= hi; ++j)
+    for (size_t j = st.lo; j <= st.hi; ++j)
       if (j != k) weight *= (q_mid - w[j].q) / (w[k].q - w[j].q);
-    x += weight * w[k].x;
+    st.weight[k - st.lo] = weight;
   }
+  return st;
+}
+Vec3 InsertionPoint(const std::vector<Particle>& w, const InsertionStencil& st) {
+  Vec3 x = Vec3::Zero();
+  for (size_t k = st.lo; k <= st.hi; ++k) x += st.weight[k - st.lo] * w[k].x;
   return x;
+}
+double InsertionTime(const std::vector<Particle>& w, const InsertionStencil& st) {
+  const double t0 = w[st.lo].t;
+  double dt = 0.0;
+  for (size_t k = st.lo + 1; k <= st.hi; ++k) dt += st.weight[k - st.lo] * (w[k].t - t0);
+  return t0 + dt;
 }
 
 template <class Field>
@@ -291,8 +311,9 @@ IntegralSurface Build(const Field& field, const SeedingCurve& curve, const Strea
         if ((a.x_new - b.x_new).squaredNorm() <= max_edge2 || b.q - a.q < 1e-12) continue;
         Particle m;
         m.q = 0.5 * (a.q + b.q);
-        m.x = InsertionPoint(w, i);
-        m.t = a.t;
+        const InsertionStencil stencil = InsertionWeights(w, i);
+        m.x = InsertionPoint(w, stencil);
+        m.t = InsertionTime(w, stencil);
         if (field(m.x, m.t, &m.u) != integrate::SampleOutcome::kInside) continue;
         fresh.push_back(next.size());
         next.push_back(m);

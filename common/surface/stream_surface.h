@@ -1,15 +1,29 @@
 // Stream surfaces (eq 3.12) and path surfaces (eq 3.13) from a seeding curve, by an advancing
 // front (Hultquist 1992, with the insertion/removal and tearing rules of Garth et al. 2004).
 //
-// The front is the time line at xi_k = k * front_step_time: every particle is advanced by the
-// same integration time, so the mesh keeps its parameterization (q, xi) exactly on the fronts.
-// After each advance, a particle is inserted between neighbours farther apart than
-// max_edge_length (started at its q on the previous front, interpolated by a cubic in q through
-// the neighbours: curvature-aware, not on the chord), a particle is
-// removed where its neighbours came closer than coarsen_ratio * max_edge_length, and a
-// particle that leaves the domain or enters an invalid region ends the front segment there
-// (the front tears into segments). Consecutive fronts are stitched with the shortest-diagonal
-// rule, which gives triangles whose (q, xi) orientation is always positive.
+// Each front is the previous one advanced by the same amount xi per particle: the same
+// integration time (FrontAdvance::kTime: the fronts are time lines) or the same arc length
+// (kArcLength). After each advance, a particle is inserted between neighbours farther apart
+// than max_edge_length (started at its q on the previous front, position and time
+// interpolated by one cubic in q through the neighbours: curvature-aware, not on the chord), a
+// particle is removed where its neighbours came closer than coarsen_ratio * max_edge_length,
+// and a particle that leaves the domain or enters an invalid region ends the front segment
+// there (the front tears into segments). Consecutive fronts are stitched with the
+// shortest-diagonal rule, which gives triangles whose (q, xi) orientation is always positive.
+//
+// The point arrays "q" and "time" parameterize the surface: a vertex with q = c lies on the
+// integral curve from curve.At(c), where that curve is at integration time "time".
+//   kTime: every particle of front k gets time k * front_step_time (path surfaces: seed_time
+//     plus or minus it) exactly; its position carries the integrator's error.
+//   kArcLength: each vertex's time is its particle's integrated time. With a StepUnit::kLength
+//     integrator (what the service uses) the time is integrated with the position
+//     (LengthModeTime::kQuadrature: the method's order, e.g. ~1e-8 for RK4 at 0.01 steps;
+//     kVtkStartSpeed would give VTK's first-order times); with kTime sub-steps it is exact
+//     per step. A particle inserted on a front takes the time interpolated in q like its
+//     position: O(dq^4) from its own curve's time at that point.
+// Sub-steps that end on a time limit (kTime fronts, the data's end for path surfaces) land on
+// it in either step unit (see CurveTracer's LandOnTimeLimit for kLength).
+// Both "time" and "q" are stored as float32 (7 digits).
 #pragma once
 
 #include <cstdint>
@@ -32,7 +46,8 @@ inline constexpr int64_t kMaxSurfaceVertices = 100'000'000;
 // How far each front step carries every particle. kTime: the same integration time, so the
 // fronts are time lines (exact "time" isolines). kArcLength: the same arc length (Garth et
 // al. 2004): in sheared flows isochrone fronts tilt towards the flow and the strips between
-// them degenerate into slivers, equal-arc-length fronts do not; "time" stays exact per vertex.
+// them degenerate into slivers, equal-arc-length fronts do not; "time" is then each vertex's
+// integrated time (see the file comment for its accuracy).
 enum class FrontAdvance { kTime, kArcLength };
 
 struct StreamSurfaceParams {

@@ -50,6 +50,7 @@ TEST(VtkReference, AbcRk4StreamlinesMatchVtkPointByPoint) {
   ASSERT_TRUE(src.ok());
   CurveParams p;  // bench_streamtracer.py's PARAMS
   p.integrator.step_unit = StepUnit::kLength;
+  p.integrator.length_time = LengthModeTime::kVtkStartSpeed;  // VTK's time rule
   p.integrator.step_size = 0.05;
   p.integrator.max_length = 20.0;
   p.integrator.max_steps = 2000;
