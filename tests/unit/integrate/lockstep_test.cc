@@ -50,6 +50,8 @@ CurveParams Params(Method m, Direction d) {
   p.integrator.min_step_size = 1e-3;
   p.integrator.max_length = 3.0;
   p.integrator.max_steps = 45;  // some curves stop on steps, some on length or the boundary
+  // ... and some on time: a length-unit step that passes it is redone to end on it.
+  p.integrator.max_time = 1.1;
   p.direction = d;
   return p;
 }
@@ -67,7 +69,7 @@ TEST(LockStep, CurvesEqualTheSingleCurveTracer) {
       ASSERT_TRUE(set.ok()) << set.status();
       const FrozenField<SteadyVelocitySource> field{src, 0.0};
       const CurveTracer<FrozenField<SteadyVelocitySource>> tracer(field, p.integrator);
-      int64_t boundary = 0, empty = 0;
+      int64_t boundary = 0, empty = 0, timed = 0;
       for (size_t i = 0; i < seeds.size(); ++i) {
         std::vector<CurveVertex> ref;
         Termination fwd = Termination::kNone, bwd = Termination::kNone;
@@ -90,9 +92,11 @@ TEST(LockStep, CurvesEqualTheSingleCurveTracer) {
         for (size_t k = 0; k < ref.size(); ++k) ExpectSameVertex(c.vertices[k], ref[k], i, k);
         boundary += fwd == Termination::kOutOfDomain || bwd == Termination::kOutOfDomain;
         empty += ref.empty();
+        timed += fwd == Termination::kMaxTime || bwd == Termination::kMaxTime;
       }
-      // The seeds exercise the bisection and the empty curves.
+      // The seeds exercise the bisection, the time limit and the empty curves.
       EXPECT_GT(boundary, 20);
+      EXPECT_GT(timed, 20) << timed;
       EXPECT_GT(empty, 0);
     }
   }

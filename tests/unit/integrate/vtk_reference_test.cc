@@ -93,6 +93,25 @@ TEST(VtkReference, AbcRk4StreamlinesMatchVtkPointByPoint) {
     EXPECT_LT((e - c.vertices.back().position).norm(), 0.05 + 1e-9);
   }
   RecordProperty("max_deviation_vs_vtk", std::to_string(max_dev));
+  // The default time rule (the time integrated with the position) leaves the positions as
+  // they are and corrects VTK's first-order times by far more than the tolerance above.
+  p.integrator.end_on_boundary = false;
+  p.integrator.length_time = LengthModeTime::kQuadrature;
+  absl::StatusOr<CurveSet> quad = TraceStreamlines(*src, seeds, p);
+  ASSERT_TRUE(quad.ok());
+  double max_time_change = 0.0;
+  for (int s = 0; s < 20; ++s) {
+    const Curve& c = vtk_mode->curves[size_t(s)];
+    const Curve& q = quad->curves[size_t(s)];
+    ASSERT_EQ(q.vertices.size(), c.vertices.size());
+    for (size_t i = 0; i < c.vertices.size(); ++i) {
+      ASSERT_EQ(q.vertices[i].position, c.vertices[i].position);
+      max_time_change =
+          std::max(max_time_change, std::abs(q.vertices[i].time - c.vertices[i].time));
+    }
+  }
+  EXPECT_GT(max_time_change, 1e-3);
+  RecordProperty("max_time_change_vs_vtk_rule", std::to_string(max_time_change));
 }
 
 }  // namespace
