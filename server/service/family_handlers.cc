@@ -204,6 +204,11 @@ absl::Status ClearFlowServiceImpl::HandlePathSurface(const v1::ComputePathSurfac
                    integrate::UnsteadyVelocitySource::Make(
                        *series, forward ? params.seed_time : range.start,
                        forward ? range.end : params.seed_time));
+  // seed_points 0: as many particles as make the seed spacing the front spacing (the speeds
+  // at the release time).
+  ASSIGN_OR_RETURN(const int seed_points,
+                   FitSeedLineToFronts(request.seed_points(), request.seed_start(),
+                                       request.seed_end(), source, &line, &params));
   ASSIGN_OR_RETURN(TimedAttributes attributes,
                    ResolveTimedAttributes(request.attributes(), registry_, request.dataset(),
                                           *series, forward ? params.seed_time : range.start,
@@ -232,8 +237,11 @@ absl::Status ClearFlowServiceImpl::HandlePathSurface(const v1::ComputePathSurfac
     response.set_object(object);
   }
   response.set_min_angle_degrees(quality.min_angle_deg);
+  response.set_angle_p01_degrees(quality.angle_p01_deg);
+  response.set_angle_median_degrees(quality.angle_median_deg);
   response.set_max_edge_ratio(quality.max_edge_over_target);
   response.set_area(quality.area);
+  response.set_seed_points_used(uint32_t(seed_points));
   response.set_compute_seconds(SecondsSince(start));
   return absl::OkStatus();
 }

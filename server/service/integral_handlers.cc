@@ -117,6 +117,10 @@ absl::Status ClearFlowServiceImpl::HandleStreamSurface(
       status::NameField(registry_.Derived(request.dataset(), request.time_step()), "dataset"));
   ASSIGN_OR_RETURN(auto source, integrate::SteadyVelocitySource::Make(fields->snapshot()));
   params.seed_time = fields->snapshot()->time;
+  // seed_points 0: as many particles as make the seed spacing the front spacing.
+  ASSIGN_OR_RETURN(const int seed_points,
+                   FitSeedLineToFronts(request.seed_points(), request.seed_start(),
+                                       request.seed_end(), source, &line, &params));
   RETURN_IF_ERROR(Stage(call, "derive", 0.05, 0.1));
   std::vector<std::shared_ptr<const field::PointArray>> keep;
   std::vector<integrate::AttributeSpec> specs;
@@ -136,8 +140,11 @@ absl::Status ClearFlowServiceImpl::HandleStreamSurface(
                                                   request.dataset(), std::move(result.mesh)));
   response.set_object(object);
   response.set_min_angle_degrees(quality.min_angle_deg);
+  response.set_angle_p01_degrees(quality.angle_p01_deg);
+  response.set_angle_median_degrees(quality.angle_median_deg);
   response.set_max_edge_ratio(quality.max_edge_over_target);
   response.set_area(quality.area);
+  response.set_seed_points_used(uint32_t(seed_points));
   response.set_compute_seconds(SecondsSince(start));
   return absl::OkStatus();
 }

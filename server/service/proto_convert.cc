@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 #include <utility>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "common/status/field_violation.h"
@@ -216,7 +217,8 @@ absl::StatusOr<SeedLine> SeedLineFromProto(const v1::Vec3& start, const v1::Vec3
   if (!a.ok()) return a.status();
   absl::StatusOr<math::Vec3> b = FromProto(end, "seed_end");
   if (!b.ok()) return b.status();
-  const int n = seed_points == 0 ? 100 : int(std::min<uint32_t>(seed_points, 1u << 30));
+  const int n = seed_points == 0 ? kDefaultSeedPoints
+                                 : int(std::min<uint32_t>(seed_points, 1u << 30));
   if (n < 2 || n > surface::kMaxSeedSamples)
     return status::InvalidField(
         "seed_points",
@@ -269,6 +271,41 @@ absl::StatusOr<surface::StreamSurfaceParams> FrontParams(const v1::IntegrationPa
   params.max_edge_length = curve.Length() / double(curve.Samples() - 1);
   if (absl::Status s = params.Validate(); !s.ok()) return status::WithFieldPrefix(s, "params.");
   return params;
+}
+
+double FrontSpacing(const surface::StreamSurfaceParams& params,
+                    const surface::SeedingCurve& curve, const integrate::VelocitySource& source) {
+  if (params.front_advance == surface::FrontAdvance::kArcLength) return params.front_step_length;
+  std::vector<double> speeds;
+  speeds.reserve(kFrontSpeedSamples);
+  for (int i = 0; i < kFrontSpeedSamples; ++i) {
+    math::Vec3 u;
+    if (source.Sample(curve.At(double(i) / double(kFrontSpeedSamples - 1)), params.seed_time,
+                      &u) == field::SampleOutcome::kInside)
+      speeds.push_back(u.norm());
+  }
+  if (speeds.empty()) return NAN;
+  auto mid = speeds.begin() + std::ptrdiff_t(speeds.size() / 2);
+  std::nth_element(speeds.begin(), mid, speeds.end());
+  return params.front_step_time * *mid;
+}
+
+int SeedPointsForSpacing(double length, double spacing) {
+  if (!(std::isfinite(spacing) && spacing > 0.0)) return kDefaultSeedPoints;
+  const double n = std::round(length / spacing) + 1.0;
+  return int(std::clamp(n, 2.0, double(kMaxAutoSeedPoints)));  // NaN-free: length is finite
+}
+
+absl::StatusOr<int> FitSeedLineToFronts(uint32_t seed_points, const v1::Vec3& start,
+                                        const v1::Vec3& end,
+                                        const integrate::VelocitySource& source, SeedLine* line,
+                                        surface::StreamSurfaceParams* params) {
+  if (seed_points != 0) return line->curve.Samples();
+  const double length = line->curve.Length();
+  const int n = SeedPointsForSpacing(length, FrontSpacing(*params, line->curve, source));
+  ASSIGN_OR_RETURN(*line, SeedLineFromProto(start, end, uint32_t(n)));
+  params->max_edge_length = length / double(n - 1);
+  return n;
 }
 
 absl::StatusOr<surface::SeedingPatch> PatchFromProto(const v1::ComputeTimeSurfacesRequest& r) {

@@ -50,7 +50,11 @@ absl::StatusOr<std::vector<double>> TimesFromProto(const v1::TimeList& list,
 absl::Status CheckOutputsAfter(const std::vector<double>& outputs, double first,
                                const std::string& first_field);
 
-// A straight seeding line sampled at `seed_points` (0 = 100) particles.
+// seed_points 0 of the requests whose seeding line does not start a front (time lines,
+// streak surfaces); stream and path surfaces fit theirs to the fronts (FitSeedLineToFronts).
+inline constexpr int kDefaultSeedPoints = 100;
+
+// A straight seeding line sampled at `seed_points` (0 = kDefaultSeedPoints) particles.
 struct SeedLine {
   surface::SeedingCurve curve;
   std::vector<math::Vec3> points;  // the samples, q = i / (n - 1)
@@ -82,6 +86,37 @@ FrontExtent FrontExtentOf(const Request& request) {
 absl::StatusOr<surface::StreamSurfaceParams> FrontParams(const v1::IntegrationParams& params,
                                                          const FrontExtent& extent,
                                                          const surface::SeedingCurve& curve);
+
+// --- the seeding line of a stream or path surface -------------------------------------------
+// With seed_points 0 the line gets as many particles as make their spacing the fronts'
+// spacing, so that the first strips are made of near-square cells: a fixed 100 on a short
+// line with small front steps gave slivers (a 0.016-long line, 100 points and 0.001 steps:
+// median smallest angle 3.3 degrees). The count is capped at kMaxAutoSeedPoints; above it the
+// seed spacing exceeds the front spacing (cells elongated along the line, as many particles as
+// a longer line would get).
+inline constexpr int kMaxAutoSeedPoints = 1000;
+// Points of the line whose speeds give the median speed of time fronts.
+inline constexpr int kFrontSpeedSamples = 33;
+
+// The distance between consecutive fronts near the seeding line: params.front_step_length for
+// arc-length fronts; for time fronts front_step_time x the median speed |u| at
+// params.seed_time over kFrontSpeedSamples evenly spaced points of the line (points without
+// a velocity, outside the data or in invalid regions, are skipped; NaN when none has one).
+double FrontSpacing(const surface::StreamSurfaceParams& params,
+                    const surface::SeedingCurve& curve, const integrate::VelocitySource& source);
+
+// round(length / spacing) + 1 clamped to [2, kMaxAutoSeedPoints]; kDefaultSeedPoints when
+// the spacing is not finite and > 0 (no velocity on the line, or a stagnant one).
+int SeedPointsForSpacing(double length, double spacing);
+
+// For a request's seed_points of 0: resamples *line at SeedPointsForSpacing(length,
+// FrontSpacing(...)) particles and sets params->max_edge_length to the new seed spacing (the
+// fronts' target edge). An explicit seed_points leaves both as they are. Returns the count
+// the line has. `start` / `end` are the request's (already validated by SeedLineFromProto).
+absl::StatusOr<int> FitSeedLineToFronts(uint32_t seed_points, const v1::Vec3& start,
+                                        const v1::Vec3& end,
+                                        const integrate::VelocitySource& source, SeedLine* line,
+                                        surface::StreamSurfaceParams* params);
 
 // The seeding patch of a time-surface request (res 0 = 20), validated.
 absl::StatusOr<surface::SeedingPatch> PatchFromProto(const v1::ComputeTimeSurfacesRequest& r);

@@ -228,6 +228,8 @@ TEST_F(FamilyE2eTest, PathSurfaceHasParameterizationArrays) {
                           "time", "--step", "0.05", "--out", Path("psurf.vtp")});
   ASSERT_FALSE(j.is_null());
   EXPECT_GT(j.at("triangles").get<int>(), 0);
+  EXPECT_EQ(j.at("seed_points_used").get<int>(), 20) << "an explicit --seed-points is kept";
+  EXPECT_GE(j.at("angle_median_degrees").get<double>(), j.at("angle_p01_degrees").get<double>());
   const mesh::PolyData poly = Read(Path("psurf.vtp"));
   EXPECT_EQ(poly.NumPoints(), j.at("vertices").get<int>());
   const mesh::DataArray* q = poly.FindPointArray("q");

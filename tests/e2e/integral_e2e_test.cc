@@ -106,13 +106,22 @@ TEST_F(IntegralE2eTest, StreamSurfaceCarriesParameterization) {
   EXPECT_FLOAT_EQ(qmax, 1.0f);
   EXPECT_GT(tmax, 0.0f);
   EXPECT_LE(tmax, 1.0f + 1e-5f);
-  EXPECT_EQ(json::parse(r.out).at("triangles").get<size_t>(), poly->triangles.size());
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j.at("triangles").get<size_t>(), poly->triangles.size());
+  // Triangle quality: the smallest angle's minimum <= 1st percentile <= median.
+  EXPECT_GT(j.at("min_angle_degrees").get<double>(), 0.0);
+  EXPECT_GE(j.at("angle_p01_degrees").get<double>(), j.at("min_angle_degrees").get<double>());
+  EXPECT_GE(j.at("angle_median_degrees").get<double>(), j.at("angle_p01_degrees").get<double>());
+  // The default seed count follows the front spacing: 0.05 x the median speed on the line.
+  EXPECT_GE(j.at("seed_points_used").get<int>(), 2);
 
   // Default (equal arc length) fronts carry the same arrays.
   const CommandResult arc =
       Cli({"--json", "stream-surface", "builtin/saddle", "--seed-line", "-0.5,0.1,0:0.5,0.1,0",
            "--length", "1.0", "--out", Path("surface_arc.vtp")});
   ASSERT_EQ(arc.exit_code, 0) << arc.err;
+  // No --seed-points: the 1.0-long line gets the fronts' 0.05 spacing, 1.0 / 0.05 + 1 = 21.
+  EXPECT_EQ(json::parse(arc.out).at("seed_points_used").get<int>(), 21);
   auto arc_poly = io::ReadVtp(Path("surface_arc.vtp"));
   ASSERT_TRUE(arc_poly.ok()) << arc_poly.status();
   EXPECT_NE(arc_poly->FindPointArray("q"), nullptr);

@@ -223,11 +223,17 @@ class IntegralCallsTest(ClientTestBase):
         self.assertGreater(r.num_vertices, 20)
         self.assertGreater(r.area, 0.0)
         self.assertGreater(r.min_angle_degrees, 0.0)
+        self.assertGreaterEqual(r.angle_p01_degrees, r.min_angle_degrees)
+        self.assertGreaterEqual(r.angle_median_degrees, r.angle_p01_degrees)
+        self.assertEqual(r.seed_points_used, 20)
         self.assertIn(b"<VTKFile", r.vtp[:200])
         self.assertIn(b"Polys", r.vtp)
         longer = self.client.stream_surface(SADDLE, (-0.5, 0.1, 0), (0.5, 0.1, 0), length=1.5,
                                             seed_points=20)
         self.assertGreater(longer.area, r.area)  # the front only advances
+        # seed_points 0: the 1.0-long line gets the 0.05 front spacing, 1.0 / 0.05 + 1 = 21.
+        fitted = self.client.stream_surface(SADDLE, (-0.5, 0.1, 0), (0.5, 0.1, 0), length=1.0)
+        self.assertEqual(fitted.seed_points_used, 21)
 
     def test_stream_surface_errors_name_the_field(self):
         with self.assertError(Code.INVALID_ARGUMENT, "length", field="arc_length"):

@@ -12,7 +12,11 @@
 #include <limits>
 #include <string>
 
+#include "common/integrate/velocity_source.h"
 #include "common/status/field_violation.h"
+#include "common/surface/mesh_quality.h"
+#include "common/surface/stream_surface.h"
+#include "tests/unit/integrate/test_fields.h"
 
 namespace clearflow::server {
 namespace {
@@ -311,7 +315,7 @@ TEST(ProtoConvertTest, SeedLineIsSampledFromStartToEnd) {
   }
   EXPECT_NEAR(line->curve.Length(), 3.0, 1e-12);
   EXPECT_EQ(SeedLineFromProto(V(0, 0, 0), V(1, 0, 0), 0)->points.size(), 100u)
-      << "0 = the default of 100 particles";
+      << "0 = the default of 100 particles (surfaces then fit it: FitSeedLineToFronts)";
 }
 
 TEST(ProtoConvertTest, BadSeedLinesNameTheField) {
@@ -380,6 +384,97 @@ TEST(ProtoConvertTest, BadFrontParamsNameTheField) {
   params.set_step_size(-3);
   ExpectViolation(FrontParams(params, IntegrationTime(1.0), line->curve).status(),
                   "params.step_size");
+}
+
+TEST(ProtoConvertTest, DefaultSeedPointsMakeTheSeedSpacingTheFrontSpacing) {
+  EXPECT_EQ(SeedPointsForSpacing(0.016, 0.001), 17);
+  EXPECT_EQ(SeedPointsForSpacing(1.0, 0.3), 4) << "round(3.33) + 1";
+  EXPECT_EQ(SeedPointsForSpacing(10.0, 0.001), kMaxAutoSeedPoints) << "capped";
+  EXPECT_EQ(SeedPointsForSpacing(1e-6, 0.05), 2) << "at least the two ends";
+  for (double bad : {0.0, -1.0, kNaN, kInf})
+    EXPECT_EQ(SeedPointsForSpacing(1.0, bad), kDefaultSeedPoints) << bad;
+}
+
+// A square duct |y|, |z| <= 0.01 with the laminar-like profile u = (1 - (y/a)^2)(1 - (z/a)^2)
+// along x, on a 0.001 grid (the nodes carry the profile exactly in float32 to 1e-7).
+integrate::SteadyVelocitySource Duct() {
+  constexpr double a = 0.01;
+  auto s = testing::SampleField({51, 21, 21}, {0, -a, -a}, {0.001, 0.001, 0.001},
+                                [](const math::Vec3& p) {
+                                  const double y = p.y() / a, z = p.z() / a;
+                                  return math::Vec3((1 - y * y) * (1 - z * z), 0, 0);
+                                });
+  return *integrate::SteadyVelocitySource::Make(std::move(s));
+}
+
+// The duct's seeding line across the flow, 0.016 long, fronts 0.001 apart: with 100
+// particles the median smallest angle is 4.6 degrees (3.3 in a real duct flow); fitted, 17
+// particles make square cells, two 45-degree triangles each (measured: median 45, 1st
+// percentile 26.6).
+TEST(ProtoConvertTest, FittedSeedLinesGiveNearSquareCells) {
+  const integrate::SteadyVelocitySource duct = Duct();
+  const v1::Vec3 a = V(0.002, -0.008, 0), b = V(0.002, 0.008, 0);
+  v1::IntegrationParams step;
+  step.set_step_size(0.001);
+  double median_angle[2] = {0, 0};  // 100 particles, fitted
+  for (int fitted = 0; fitted < 2; ++fitted) {
+    auto line = SeedLineFromProto(a, b, fitted ? 0 : 100);
+    ASSERT_TRUE(line.ok()) << line.status();
+    auto params = FrontParams(step, ArcLength(0.04), line->curve);
+    ASSERT_TRUE(params.ok()) << params.status();
+    auto used = FitSeedLineToFronts(fitted ? 0 : 100, a, b, duct, &*line, &*params);
+    ASSERT_TRUE(used.ok()) << used.status();
+    EXPECT_EQ(*used, fitted ? 17 : 100);
+    EXPECT_EQ(line->curve.Samples(), *used);
+    EXPECT_EQ(line->points.size(), size_t(*used));
+    EXPECT_NEAR(params->max_edge_length, fitted ? 0.001 : 0.016 / 99, 1e-12)
+        << "the target edge is the seed spacing";
+    auto s = surface::StreamSurface(duct, line->curve, *params);
+    ASSERT_TRUE(s.ok()) << s.status();
+    const surface::MeshQuality q = surface::ComputeQuality(s->mesh, params->max_edge_length);
+    median_angle[fitted] = q.angle_median_deg;
+    if (fitted) {
+      EXPECT_GT(q.angle_median_deg, 35.0);
+      EXPECT_GT(q.angle_p01_deg, 25.0);
+    }
+  }
+  EXPECT_LT(median_angle[0], 6.0) << "the slivers a fixed 100 gave";
+}
+
+// Time fronts: the front spacing is the step times the median speed along the line. On the
+// duct's line y = -0.008 + 0.0005 i (i = 0..32), the median of 1 - (y/a)^2 is at |y| = 0.004:
+// 0.84, so 0.016 / 0.00084 + 1 = 20 particles.
+TEST(ProtoConvertTest, TimeFrontsFitTheSeedLineToTheMedianSpeed) {
+  const integrate::SteadyVelocitySource duct = Duct();
+  const v1::Vec3 a = V(0.002, -0.008, 0), b = V(0.002, 0.008, 0);
+  v1::IntegrationParams step;
+  step.set_step_size(0.001);
+  auto line = SeedLineFromProto(a, b, 0);
+  ASSERT_TRUE(line.ok());
+  auto params = FrontParams(step, IntegrationTime(0.03), line->curve);
+  ASSERT_TRUE(params.ok()) << params.status();
+  EXPECT_NEAR(FrontSpacing(*params, line->curve, duct), 0.001 * 0.84, 1e-9);
+  auto used = FitSeedLineToFronts(0, a, b, duct, &*line, &*params);
+  ASSERT_TRUE(used.ok());
+  EXPECT_EQ(*used, 20);
+  EXPECT_NEAR(params->max_edge_length, 0.016 / 19, 1e-12);
+  // A line outside the data has no speeds: the fixed default.
+  const v1::Vec3 c = V(5, 5, 5), d = V(6, 5, 5);
+  auto outside = SeedLineFromProto(c, d, 0);
+  ASSERT_TRUE(outside.ok());
+  EXPECT_TRUE(std::isnan(FrontSpacing(*params, outside->curve, duct)));
+  auto fallback = FitSeedLineToFronts(0, c, d, duct, &*outside, &*params);
+  ASSERT_TRUE(fallback.ok());
+  EXPECT_EQ(*fallback, kDefaultSeedPoints);
+  // An explicit count is kept, and so is the target edge.
+  auto explicit_line = SeedLineFromProto(a, b, 7);
+  ASSERT_TRUE(explicit_line.ok());
+  params->max_edge_length = 0.123;
+  auto kept = FitSeedLineToFronts(7, a, b, duct, &*explicit_line, &*params);
+  ASSERT_TRUE(kept.ok());
+  EXPECT_EQ(*kept, 7);
+  EXPECT_EQ(explicit_line->points.size(), 7u);
+  EXPECT_EQ(params->max_edge_length, 0.123);
 }
 
 TEST(ProtoConvertTest, PatchKeepsItsVectorsAndDefaultsTheResolution) {

@@ -126,7 +126,7 @@ int PrintFamily(CliContext& c, const std::string& dataset, const char* kind,
 struct FamilyOptions {
   std::string seeds;          // CSV path (path lines, streak lines)
   std::string seed_line;      // x0,y0,z0:x1,y1,z1
-  uint32_t seed_points = 0;   // 0 = server default (100)
+  uint32_t seed_points = 0;   // 0 = the server's default (see AddSeedLine)
   double seed_time = NAN;     // NaN = the dataset's first time
   double length = 0;          // path surface
   std::string front = "length";
@@ -307,9 +307,14 @@ void AddSeedTime(CLI::App* command, FamilyOptions& f) {
                       "release time (dataset time units); default the dataset's first time");
 }
 
-void AddSeedLine(CLI::App* command, FamilyOptions& f) {
+// `fitted`: the seeding line starts a front (path surfaces), whose default count follows the
+// front spacing; otherwise the default is 100.
+void AddSeedLine(CLI::App* command, FamilyOptions& f, bool fitted = false) {
   command->add_option("--seed-line", f.seed_line, "x0,y0,z0:x1,y1,z1")->required();
-  command->add_option("--seed-points", f.seed_points, "particles on the seeding line; default 100");
+  command->add_option("--seed-points", f.seed_points,
+                      fitted ? "particles on the seeding line; default 0 = as many as make their "
+                               "spacing the fronts' spacing (as stream-surface, at most 1000)"
+                             : "particles on the seeding line; default 100");
 }
 
 void AddReleaseTimes(CLI::App* command, FamilyOptions& f) {
@@ -342,7 +347,7 @@ void AddFamilyVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs) {
           "path surface: a seeding line's front advected through the time-dependent field "
           "(.vtp with q, time)",
           RunPathSurface, [](CLI::App* command, FamilyOptions& f, IntegrationOptions& o) {
-            AddSeedLine(command, f);
+            AddSeedLine(command, f, /*fitted=*/true);
             AddSeedTime(command, f);
             command
                 ->add_option("--length", f.length,

@@ -106,7 +106,10 @@ int PrintSurface(CliContext& c, const std::string& dataset, const char* what,
                       {"triangles", r.num_triangles()},
                       {"area", r.area()},
                       {"min_angle_degrees", r.min_angle_degrees()},
+                      {"angle_p01_degrees", r.angle_p01_degrees()},
+                      {"angle_median_degrees", r.angle_median_degrees()},
                       {"max_edge_ratio", r.max_edge_ratio()},
+                      {"seed_points_used", r.seed_points_used()},
                       {"compute_seconds", r.compute_seconds()},
                       {"object", r.object()},
                       {"out", o.out},
@@ -115,10 +118,13 @@ int PrintSurface(CliContext& c, const std::string& dataset, const char* what,
               << std::endl;
     return 0;
   }
-  std::printf("%s: %llu vertices, %llu triangles, area %g, min angle %.1f deg, %.3f s -> %s\n",
-              what, (unsigned long long)r.num_vertices(), (unsigned long long)r.num_triangles(),
-              r.area(), r.min_angle_degrees(), r.compute_seconds(),
-              o.out.empty() ? r.object().c_str() : o.out.c_str());
+  std::printf(
+      "%s: %u seed points, %llu vertices, %llu triangles, area %g, smallest angle: min %.1f, "
+      "1st percentile %.1f, median %.1f deg, %.3f s -> %s\n",
+      what, r.seed_points_used(), (unsigned long long)r.num_vertices(),
+      (unsigned long long)r.num_triangles(), r.area(), r.min_angle_degrees(),
+      r.angle_p01_degrees(), r.angle_median_degrees(), r.compute_seconds(),
+      o.out.empty() ? r.object().c_str() : o.out.c_str());
   return 0;
 }
 
@@ -176,7 +182,7 @@ void AddIntegralVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs) {
   {
     auto options = std::make_shared<IntegrationOptions>();
     auto seed_line = std::make_shared<std::string>();
-    auto seed_points = std::make_shared<uint32_t>(100);
+    auto seed_points = std::make_shared<uint32_t>(0);
     auto length = std::make_shared<double>(0.0);
     auto front = std::make_shared<std::string>("length");
     auto* command = app.add_subcommand(
@@ -184,7 +190,10 @@ void AddIntegralVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs) {
         "stream surface from a seeding line by an adaptive advancing front (.vtp with q, time)");
     command->add_option("dataset", *dataset, "dataset name")->required();
     command->add_option("--seed-line", *seed_line, "x0,y0,z0:x1,y1,z1")->required();
-    command->add_option("--seed-points", *seed_points, "initial front resolution")
+    command->add_option("--seed-points", *seed_points,
+                        "particles on the seeding line (the initial front); default 0 = as "
+                        "many as make their spacing the fronts' spacing (--step along the "
+                        "line, at most 1000)")
         ->capture_default_str();
     command->add_option("--length", *length,
                         "how far the front advances: arc length (--front length) or "

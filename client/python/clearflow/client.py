@@ -281,7 +281,10 @@ class Client(FamilyCalls):
         length: how far the front advances: arc length (front="arc_length", equal arc
             length fronts after Garth et al. 2004) or integration time (front="time",
             every front a time line). Required, > 0.
-        seed_points: initial front resolution (0 = 100).
+        seed_points: particles on the seeding line (the initial front); 0 = as many as
+            make their spacing the fronts' spacing (step along arc-length fronts, step x the
+            median speed along the line for time fronts), at most 1000; the result's
+            seed_points_used says how many.
         step: spacing between fronts, in the front's unit (0 = 0.05).
         direction: "forward" or "backward".
         Other arguments as streamlines().
@@ -298,7 +301,9 @@ class Client(FamilyCalls):
         return StreamSurfaceResult(
             num_vertices=r.num_vertices, num_triangles=r.num_triangles,
             min_angle_degrees=r.min_angle_degrees, max_edge_ratio=r.max_edge_ratio,
-            area=r.area, vtp=r.vtp, object=r.object, compute_seconds=r.compute_seconds)
+            area=r.area, vtp=r.vtp, object=r.object, compute_seconds=r.compute_seconds,
+            angle_p01_degrees=r.angle_p01_degrees, angle_median_degrees=r.angle_median_degrees,
+            seed_points_used=r.seed_points_used)
 
     def glyphs(self, dataset: str, preset: Optional[str] = None, threshold: Optional[float] = None,
                attributes: Sequence[str] = (), relevance=None, coherency: str = "both",

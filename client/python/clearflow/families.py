@@ -146,7 +146,9 @@ class FamilyCalls:
         return StreamSurfaceResult(
             num_vertices=r.num_vertices, num_triangles=r.num_triangles,
             min_angle_degrees=r.min_angle_degrees, max_edge_ratio=r.max_edge_ratio,
-            area=r.area, vtp=r.vtp, object=r.object, compute_seconds=r.compute_seconds)
+            area=r.area, vtp=r.vtp, object=r.object, compute_seconds=r.compute_seconds,
+            angle_p01_degrees=r.angle_p01_degrees, angle_median_degrees=r.angle_median_degrees,
+            seed_points_used=r.seed_points_used)
 
     def streaklines(self, dataset: str, seeds, release_times, output_times, step: float = 0.0,
                     integrator: str = "rk4", max_steps: int = 0, session=None, *,

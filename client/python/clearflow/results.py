@@ -39,12 +39,15 @@ class StreamSurfaceResult:
     and time (integration time), plus mesh-quality figures."""
     num_vertices: int
     num_triangles: int
-    min_angle_degrees: float
+    min_angle_degrees: float      # smallest interior angle over all triangles
     max_edge_ratio: float         # longest edge / target edge length
     area: float                   # world length units squared
     vtp: bytes
     object: str
     compute_seconds: float
+    angle_p01_degrees: float = 0.0     # 1st percentile of each triangle's smallest angle
+    angle_median_degrees: float = 0.0  # median of each triangle's smallest angle
+    seed_points_used: int = 0          # particles on the seeding line (given or fitted)
 
     def save(self, path: str) -> str:
         return _write(path, self.vtp)
