@@ -13,14 +13,16 @@
 //
 // The point arrays "q" and "time" parameterize the surface: a vertex with q = c lies on the
 // integral curve from curve.At(c), where that curve is at integration time "time".
-//   kTime: every particle of front k gets time k * front_step_time (path surfaces: seed_time
-//     plus or minus it) exactly; its position carries the integrator's error.
+//   kTime: every particle of a front, inserted ones included, gets the front's time (the sum
+//     of the front steps; path surfaces: seed_time plus or minus it) exactly; its position
+//     carries the integrator's error.
 //   kArcLength: each vertex's time is its particle's integrated time. With a StepUnit::kLength
 //     integrator (what the service uses) the time is integrated with the position
-//     (LengthModeTime::kQuadrature: the method's order, e.g. ~1e-8 for RK4 at 0.01 steps;
-//     kVtkStartSpeed would give VTK's first-order times); with kTime sub-steps it is exact
-//     per step. A particle inserted on a front takes the time interpolated in q like its
-//     position: O(dq^4) from its own curve's time at that point.
+//     (LengthModeTime::kQuadrature: the method's order, e.g. 1e-11 after 190 RK4 steps of
+//     0.01 in u = (1 + x, 0, 0); kVtkStartSpeed would give VTK's first-order times, 3e-3
+//     there); with kTime sub-steps it is exact per step. A particle inserted on a front takes
+//     the time interpolated in q like its position: O(dq^4) from its own curve's time there
+//     (O(dq^3) next to a segment's ends).
 // Sub-steps that end on a time limit (kTime fronts, the data's end for path surfaces) land on
 // it in either step unit (see CurveTracer's LandOnTimeLimit for kLength).
 // Both "time" and "q" are stored as float32 (7 digits).
