@@ -77,7 +77,7 @@ class FamilyTest(unittest.TestCase):
         with self.client.session() as s:
             surface = s.stream_surface("builtin/abc", (1, 2, 3.14159), (5, 2, 3.14159), length=12)
             tree = s.split(surface.object, levels=2, views=8)
-            self.assertEqual(set(tree.to_dict()), {"nodes", "leaves", "exploded", "pivot",
+            self.assertEqual(set(tree.to_dict()), {"nodes", "leaves", "exploded", "exploded_all", "pivot",
                                                    "seconds", "stage_seconds", "visibility"})
             self.assertIsNone(tree.root.parent)
             self.assertGreaterEqual(len(tree.nodes), 3)

@@ -77,6 +77,7 @@ json TreeJson(const v1::SplitSurfaceResponse& r, bool with_visibility) {
   json out{{"nodes", nodes},
            {"leaves", std::vector<uint32_t>(r.leaves().begin(), r.leaves().end())},
            {"exploded", std::vector<std::string>(r.exploded().begin(), r.exploded().end())},
+           {"exploded_all", r.exploded_all()},
            {"pivot", {r.pivot().x(), r.pivot().y(), r.pivot().z()}},
            {"seconds", r.compute_seconds()},
            {"stage_seconds",
@@ -144,7 +145,9 @@ absl::Status WriteOutDir(CliContext& c, const SplitOptions& o, const v1::SplitSu
     if (n.has_cut())
       RETURN_IF_ERROR(WriteFile((dir / absl::StrCat("cut_", n.id(), ".vtp")).string(), n.cut().vtp()));
   }
-  for (const std::string& name : r.exploded()) {
+  std::vector<std::string> fetched(r.exploded().begin(), r.exploded().end());
+  if (!r.exploded_all().empty()) fetched.push_back(r.exploded_all());
+  for (const std::string& name : fetched) {
     auto bytes = c.Client().GetObjectGeometry(name);
     if (!bytes.ok()) return bytes.status();
     const std::string file = name.substr(name.rfind('/') + 1) + ".vtp";
@@ -261,7 +264,8 @@ void AddSplitVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs) {
   command->add_option("--width", o->width, "width of the pictures in pixels (default 1024)");
   command->add_option("--height", o->height, "height of the pictures in pixels (default 768)");
   command->add_option("--out-dir", o->out_dir,
-                      "write node_ID.vtp, cut_ID.vtp, exploded_*.vtp, tree.json and the pictures stage_K.png "
+                      "write node_ID.vtp, cut_ID.vtp, exploded_*.vtp (exploded_all.vtp: the leaves apart in one "
+                      "surface, array node), tree.json and the pictures stage_K.png "
                       "(the tree after K levels of cuts, pieces apart) and exploded.png");
   AddJsonFlag(command, c);
   verbs.push_back({command, [&c, o] { return RunSplit(c, *o); }});

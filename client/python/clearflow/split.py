@@ -84,6 +84,7 @@ class SplitTree:
     stage_seconds: Dict[str, float] = field(default_factory=dict)
     visibility: Optional[Dict[str, Dict[str, float]]] = None   # {"before": ..., "after": ...}
     array_ranges: Dict[str, Sequence[float]] = field(default_factory=dict)
+    exploded_all: str = ""    # the exploded leaves in one surface (point array "node")
 
     @property
     def root(self) -> SplitNode:
@@ -108,7 +109,7 @@ class SplitTree:
 
     def to_dict(self):
         return {"nodes": [n.to_dict() for n in self.nodes], "leaves": self.leaves,
-                "exploded": self.exploded, "pivot": list(self.pivot), "seconds": self.seconds,
+                "exploded": self.exploded, "exploded_all": self.exploded_all, "pivot": list(self.pivot), "seconds": self.seconds,
                 "stage_seconds": self.stage_seconds, "visibility": self.visibility}
 
 
@@ -154,4 +155,4 @@ def split_result(r, with_visibility: bool) -> SplitTree:
                       "visibility": r.visibility_seconds},
                      {"before": _visibility(r.before), "after": _visibility(r.after)}
                      if with_visibility else None,
-                     {a.name: (a.min, a.max) for a in r.array_ranges})
+                     {a.name: (a.min, a.max) for a in r.array_ranges}, r.exploded_all)
