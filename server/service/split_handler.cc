@@ -152,43 +152,40 @@ grpc::Status ClearFlowServiceImpl::SplitSurface(grpc::ServerContext* context,
                [&](Call& call) { return HandleSplit(*request, *response, &call); });
 }
 
-absl::Status ClearFlowServiceImpl::HandleSplit(const v1::SplitSurfaceRequest& req_proto,
-                                               v1::SplitSurfaceResponse& response_ref, Call* call_ptr) {
-  // Pointers, as the unary handler's lambda had them.
-  const v1::SplitSurfaceRequest* request = &req_proto;
-  v1::SplitSurfaceResponse* response = &response_ref;
+absl::Status ClearFlowServiceImpl::HandleSplit(const v1::SplitSurfaceRequest& request,
+                                               v1::SplitSurfaceResponse& response, Call* call) {
   const auto start = Clock::now();
-  ASSIGN_OR_RETURN(const SplitRequest req, FromProto(*request));
-  ASSIGN_OR_RETURN(auto source, status::NameField(sessions_.GetObject(request->object()), "object"));
-  RETURN_IF_ERROR(Stage(call_ptr, "split", 0, 0.7));
+  ASSIGN_OR_RETURN(const SplitRequest req, FromProto(request));
+  ASSIGN_OR_RETURN(auto source, status::NameField(sessions_.GetObject(request.object()), "object"));
+  RETURN_IF_ERROR(Stage(call, "split", 0, 0.7));
   absl::StatusOr<splitting::SplitTree> tree =
-      splitting::SplitSurface(source->geometry, req.params, "object", ControlOf(call_ptr));
+      splitting::SplitSurface(source->geometry, req.params, "object", ControlOf(call));
   if (!tree.ok()) {
     if (tree.status().code() == absl::StatusCode::kInvalidArgument)
       return status::NameField(tree.status(), "object");
     return tree.status();
   }
-  RETURN_IF_ERROR(Stage(call_ptr, "explode", 0.7, 0.75));
+  RETURN_IF_ERROR(Stage(call, "explode", 0.7, 0.75));
   const auto explode_start = Clock::now();
   const splitting::ExplodedView view = splitting::ExplodeTree(*tree, req.explode);
-  response->set_explode_seconds(SecondsSince(explode_start));
+  response.set_explode_seconds(SecondsSince(explode_start));
 
-  if (!request->skip_visibility()) {
-    RETURN_IF_ERROR(Stage(call_ptr, "visibility", 0.75, 0.95));
+  if (!request.skip_visibility()) {
+    RETURN_IF_ERROR(Stage(call, "visibility", 0.75, 0.95));
     const auto vis_start = Clock::now();
     const mesh::PolyData root = splitting::PieceToPolyData(tree->nodes[0].piece);
     ASSIGN_OR_RETURN(
         const splitting::VisibilitySummary before,
-        splitting::MeasureVisibility({&root, 1}, req.views, req.width, req.height, ControlOf(call_ptr)));
+        splitting::MeasureVisibility({&root, 1}, req.views, req.width, req.height, ControlOf(call)));
     ASSIGN_OR_RETURN(
         const splitting::VisibilitySummary after,
-        splitting::MeasureVisibility(view.leaves, req.views, req.width, req.height, ControlOf(call_ptr)));
-    ToProto(before, response->mutable_before());
-    ToProto(after, response->mutable_after());
-    response->set_visibility_seconds(SecondsSince(vis_start));
+        splitting::MeasureVisibility(view.leaves, req.views, req.width, req.height, ControlOf(call)));
+    ToProto(before, response.mutable_before());
+    ToProto(after, response.mutable_after());
+    response.set_visibility_seconds(SecondsSince(vis_start));
   }
 
-  RETURN_IF_ERROR(Stage(call_ptr, "store", 0.95, 1.0));
+  RETURN_IF_ERROR(Stage(call, "store", 0.95, 1.0));
   // An earlier split of this surface leaves objects this one may not overwrite (more levels then):
   // they go first, so the session holds one consistent tree.
   const std::string prefix = source->name + "/split/";
@@ -198,7 +195,7 @@ absl::Status ClearFlowServiceImpl::HandleSplit(const v1::SplitSurfaceRequest& re
       RETURN_IF_ERROR(sessions_.DeleteObject(object->name));
   auto store = [&](const std::string& suffix, const char* kind, mesh::PolyData geometry,
                    std::string* bytes) -> absl::StatusOr<std::string> {
-    if (bytes && !request->omit_geometry())
+    if (bytes && !request.omit_geometry())
       *bytes = io::VtpBytes(geometry);
     return sessions_.AddDerivedObject(source->name, absl::StrCat("split/", suffix), kind, source->dataset,
                                       std::move(geometry), source->family);
@@ -208,24 +205,24 @@ absl::Status ClearFlowServiceImpl::HandleSplit(const v1::SplitSurfaceRequest& re
     const int id = view.leaf_nodes[k];
     ASSIGN_OR_RETURN(exploded_leaf[size_t(id)],
                      store(absl::StrCat("exploded_", id), "split_piece", view.leaves[k], nullptr));
-    response->add_exploded(exploded_leaf[size_t(id)]);
+    response.add_exploded(exploded_leaf[size_t(id)]);
   }
   ASSIGN_OR_RETURN(const std::string all,
                    store("exploded_all", "split_piece", MergedLeaves(view), nullptr));
-  response->set_exploded_all(all);
+  response.set_exploded_all(all);
   for (size_t k = 0; k < view.cuts.size(); ++k) {
     ASSIGN_OR_RETURN(std::string name, store(absl::StrCat("exploded_cut_", view.cut_nodes[k]), "cut_curve",
                                              view.cuts[k], nullptr));
-    response->add_exploded(name);
-    response->add_exploded_cut_nodes(uint32_t(view.cut_nodes[k]));
+    response.add_exploded(name);
+    response.add_exploded_cut_nodes(uint32_t(view.cut_nodes[k]));
   }
   // The stages: the tree after 1, 2, ... levels of cuts, each exploded on its own.
   int deepest = 0;
   for (const splitting::SplitNode& node : tree->nodes)
     deepest = std::max(deepest, node.depth);
-  for (int depth = 1; request->stages() && depth < deepest; ++depth) {
+  for (int depth = 1; request.stages() && depth < deepest; ++depth) {
     const splitting::ExplodedView stage = splitting::ExplodeTree(*tree, req.explode, depth);
-    v1::SplitStage* out = response->add_stages();
+    v1::SplitStage* out = response.add_stages();
     out->set_depth(uint32_t(depth));
     for (size_t k = 0; k < stage.leaf_nodes.size(); ++k) {
       ASSIGN_OR_RETURN(std::string name, store(absl::StrCat("stage_", depth, "/piece_", stage.leaf_nodes[k]),
@@ -239,7 +236,7 @@ absl::Status ClearFlowServiceImpl::HandleSplit(const v1::SplitSurfaceRequest& re
     }
   }
   for (const splitting::SplitNode& node : tree->nodes) {
-    v1::SplitNodeInfo* info = response->add_nodes();
+    v1::SplitNodeInfo* info = response.add_nodes();
     info->set_id(uint32_t(node.id));
     info->set_parent(node.parent);
     info->set_depth(uint32_t(node.depth));
@@ -270,24 +267,24 @@ absl::Status ClearFlowServiceImpl::HandleSplit(const v1::SplitSurfaceRequest& re
     }
   }
   for (int leaf : tree->leaves)
-    response->add_leaves(uint32_t(leaf));
-  response->mutable_pivot()->set_x(tree->pivot.x());
-  response->mutable_pivot()->set_y(tree->pivot.y());
-  response->mutable_pivot()->set_z(tree->pivot.z());
+    response.add_leaves(uint32_t(leaf));
+  response.mutable_pivot()->set_x(tree->pivot.x());
+  response.mutable_pivot()->set_y(tree->pivot.y());
+  response.mutable_pivot()->set_z(tree->pivot.z());
   for (const splitting::PieceArray& a : tree->nodes[0].piece.arrays) {
     if (a.components != 1 || a.values.empty())
       continue;
     const auto [lo, hi] = std::minmax_element(a.values.begin(), a.values.end());
-    v1::SplitArrayRange* range = response->add_array_ranges();
+    v1::SplitArrayRange* range = response.add_array_ranges();
     range->set_name(a.name);
     range->set_min(*lo);
     range->set_max(*hi);
   }
-  response->set_complexity_seconds(tree->complexity_seconds);
-  response->set_search_seconds(tree->search_seconds);
-  response->set_cut_seconds(tree->cut_seconds);
-  response->set_candidates_scored(uint64_t(tree->candidates_scored));
-  response->set_compute_seconds(SecondsSince(start));
+  response.set_complexity_seconds(tree->complexity_seconds);
+  response.set_search_seconds(tree->search_seconds);
+  response.set_cut_seconds(tree->cut_seconds);
+  response.set_candidates_scored(uint64_t(tree->candidates_scored));
+  response.set_compute_seconds(SecondsSince(start));
   return absl::OkStatus();
 }
 
