@@ -49,11 +49,16 @@ clearflow_common_library(reform PUBLIC_DEPS clearflow::mesh clearflow::math clea
 # its exploded view.
 clearflow_common_library(splitting PUBLIC_DEPS clearflow::mesh clearflow::status clearflow::view
                          PRIVATE_DEPS clearflow::visibility OpenMP::OpenMP_CXX)
+# Expressive seeding (Paper E): the exact symmetric Hausdorff matrix between streamlines.
+clearflow_common_library(seeding PUBLIC_DEPS clearflow::mesh clearflow::math clearflow::status
+                         PRIVATE_DEPS OpenMP::OpenMP_CXX)
+# No FMA contraction: the fast and brute-force Hausdorff paths must round each distance alike.
+target_compile_options(clearflow_seeding PRIVATE -ffp-contract=off)
 
 # Everything in common/, for the server and tools.
 add_library(clearflow_common INTERFACE)
 target_link_libraries(clearflow_common INTERFACE clearflow::field clearflow::mesh clearflow::io
                       clearflow::derived clearflow::analytic clearflow::integrate
                       clearflow::surface clearflow::view clearflow::visibility clearflow::glyphs
-                      clearflow::reform clearflow::splitting)
+                      clearflow::reform clearflow::splitting clearflow::seeding)
 add_library(clearflow::common ALIAS clearflow_common)

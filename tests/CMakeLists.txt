@@ -1,6 +1,6 @@
 # Unit tests mirror common/: tests/unit/<folder>/*_test.cc become clearflow_<folder>_tests
 # (label unit). tests/golden (renderer images) and tests/e2e (real server) add their own.
-foreach(folder status math field mesh memory io derived analytic integrate surface view visibility glyphs reform splitting)
+foreach(folder status math field mesh memory io derived analytic integrate surface view visibility glyphs reform splitting seeding)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${folder}/*_test.cc)
   if(sources)
     clearflow_add_test(clearflow_${folder}_tests SOURCES ${sources}

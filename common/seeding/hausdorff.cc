@@ -1,0 +1,279 @@
+#include "common/seeding/hausdorff.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_format.h"
+
+namespace clearflow::seeding {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Points are scanned in blocks of this many (one SIMD min per block); curves are padded to it with
+// points at +infinity, whose squared distance is +infinity and so never a minimum.
+constexpr int64_t kBlock = 8;
+// The fixed seed of the per-curve scan orders (the result does not depend on it, only the time).
+constexpr uint64_t kOrderSeed = 0x5eed'4a05'd0ff'2015;
+
+// The one squared distance every path uses: the same expression on the same two points gives the
+// same double whichever curve is "a" (fl(q - p) = -fl(p - q)), which is what makes the fast matrix
+// bitwise equal to the brute force. The library is built with -ffp-contract=off so that no FMA
+// contraction can round one call site differently from another.
+inline double SquaredDistance(double px, double py, double pz, double qx, double qy, double qz) {
+  const double dx = qx - px, dy = qy - py, dz = qz - pz;
+  return dx * dx + dy * dy + dz * dz;
+}
+
+// splitmix64: a tiny, fully specified generator, so the scan orders are the same on every
+// platform (std::shuffle's algorithm is not specified).
+uint64_t SplitMix64(uint64_t& state) {
+  uint64_t z = (state += 0x9e3779b97f4a7c15ull);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+
+// The curves as structure-of-arrays coordinates, each curve padded to a multiple of kBlock.
+struct PackedCurves {
+  std::vector<double> x, y, z;
+  std::vector<int64_t> start;  // of curve i in x, y, z
+  std::vector<int64_t> count;  // real points of curve i (the padding follows them)
+  std::vector<Eigen::Vector3d> box_lo, box_hi;
+  int64_t Padded(int64_t i) const { return (count[i] + kBlock - 1) / kBlock * kBlock; }
+};
+
+// Packs the curves; with `shuffle`, each curve's points in a fixed pseudo-random order (Taha &
+// Hanbury's random order: a sequential scan of the shuffled copy is a random-order scan of the
+// curve, with contiguous, vectorizable loads).
+PackedCurves Pack(const CurveSet& curves, bool shuffle) {
+  PackedCurves p;
+  const int64_t n = curves.size();
+  p.start.resize(n);
+  p.count.resize(n);
+  p.box_lo.resize(n);
+  p.box_hi.resize(n);
+  int64_t total = 0;
+  for (int64_t i = 0; i < n; ++i) {
+    p.start[i] = total;
+    p.count[i] = curves.offsets[i + 1] - curves.offsets[i];
+    total += p.Padded(i);
+  }
+  p.x.assign(total, kInf);
+  p.y.assign(total, kInf);
+  p.z.assign(total, kInf);
+  std::vector<int64_t> order;
+  for (int64_t i = 0; i < n; ++i) {
+    const std::span<const Eigen::Vector3d> c = curves.Curve(i);
+    order.resize(c.size());
+    for (size_t k = 0; k < c.size(); ++k) order[k] = int64_t(k);
+    if (shuffle) {
+      uint64_t state = kOrderSeed ^ (uint64_t(i) * 0x2545f4914f6cdd1dull);
+      for (size_t k = c.size(); k > 1; --k) std::swap(order[k - 1], order[SplitMix64(state) % k]);
+    }
+    Eigen::Vector3d lo = c[0], hi = c[0];
+    for (size_t k = 0; k < c.size(); ++k) {
+      const Eigen::Vector3d& q = c[order[k]];
+      p.x[p.start[i] + k] = q.x();
+      p.y[p.start[i] + k] = q.y();
+      p.z[p.start[i] + k] = q.z();
+      lo = lo.cwiseMin(q);
+      hi = hi.cwiseMax(q);
+    }
+    p.box_lo[i] = lo;
+    p.box_hi[i] = hi;
+  }
+  return p;
+}
+
+// The minimum squared distance from (px, py, pz) to curve b, scanned block by block; it stops as
+// soon as the minimum so far is below `threshold` (the early break) and then returns that partial
+// minimum, which is still below the threshold. Otherwise it returns the exact minimum.
+double MinSquaredDistance(const PackedCurves& c, int64_t b, double px, double py, double pz,
+                          double threshold) {
+  const double* bx = c.x.data() + c.start[b];
+  const double* by = c.y.data() + c.start[b];
+  const double* bz = c.z.data() + c.start[b];
+  const int64_t padded = c.Padded(b);
+  double dmin = kInf;
+  for (int64_t j = 0; j < padded; j += kBlock) {
+    double block_min = kInf;
+#pragma omp simd reduction(min : block_min)
+    for (int64_t k = j; k < j + kBlock; ++k) {
+      const double d = SquaredDistance(px, py, pz, bx[k], by[k], bz[k]);
+      block_min = d < block_min ? d : block_min;
+    }
+    dmin = block_min < dmin ? block_min : dmin;
+    if (dmin < threshold) break;
+  }
+  return dmin;
+}
+
+// Squared distance from p to the box [lo, hi] (0 inside): a lower bound of p's distance to any
+// point of the box's curve. Used only to choose which point goes first, never to drop one.
+double SquaredDistanceToBox(double px, double py, double pz, const Eigen::Vector3d& lo,
+                            const Eigen::Vector3d& hi) {
+  const double gx = std::max({lo.x() - px, px - hi.x(), 0.0});
+  const double gy = std::max({lo.y() - py, py - hi.y(), 0.0});
+  const double gz = std::max({lo.z() - pz, pz - hi.z(), 0.0});
+  return gx * gx + gy * gy + gz * gz;
+}
+
+// max(threshold, h^2(a -> b)) exactly, for threshold >= 0 (0 gives h^2(a -> b) itself).
+//
+// Why exact: the running maximum t only ever takes the threshold or an exact minimum, so t <= the
+// answer H at all times. A point of a is dropped only when some point of b is strictly closer than
+// sqrt(t), so its nearest distance is below t <= H and it cannot be the maximum. The point where
+// the maximum is attained (if it exceeds the threshold) has no point of b closer than H >= t, so it
+// is never dropped, and its minimum is taken over all of b: the very double the brute force gets.
+//
+// Order: first the point of a farthest from b's bounding box (likely the maximum, so that t is
+// large early and most points are dropped after one block), then a's shuffled order, whose
+// running maximum is renewed only ~ln(m) times in expectation (Taha & Hanbury).
+double DirectedSquared(const PackedCurves& c, int64_t a, int64_t b, double threshold) {
+  const double* ax = c.x.data() + c.start[a];
+  const double* ay = c.y.data() + c.start[a];
+  const double* az = c.z.data() + c.start[a];
+  const int64_t m = c.count[a];
+  int64_t first = 0;
+  double first_bound = -1;
+  for (int64_t i = 0; i < m; ++i) {
+    const double bound = SquaredDistanceToBox(ax[i], ay[i], az[i], c.box_lo[b], c.box_hi[b]);
+    if (bound > first_bound) {
+      first_bound = bound;
+      first = i;
+    }
+  }
+  double t = threshold;
+  auto visit = [&](int64_t i) {
+    const double d = MinSquaredDistance(c, b, ax[i], ay[i], az[i], t);
+    if (d >= t) t = d;  // not dropped: d is the exact minimum
+  };
+  visit(first);
+  for (int64_t i = 0; i < m; ++i)
+    if (i != first) visit(i);
+  return t;
+}
+
+int EffectiveThreads(int threads) {
+  return threads > 0 ? threads : omp_get_max_threads();
+}
+
+std::string PointString(const Eigen::Vector3d& p) {
+  return absl::StrFormat("(%g, %g, %g)", p.x(), p.y(), p.z());
+}
+
+}  // namespace
+
+absl::Status ValidateCurves(const CurveSet& curves) {
+  if (curves.offsets.empty() || curves.offsets[0] != 0)
+    return absl::InvalidArgumentError("curves.offsets must start with 0 (n + 1 offsets for n curves)");
+  const int64_t n = curves.size();
+  if (n > kMaxCurves)
+    return absl::InvalidArgumentError(
+        absl::StrFormat("curves: %d curves exceed the limit of %d", n, kMaxCurves));
+  if (int64_t(curves.points.size()) > kMaxTotalPoints)
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "curves: %d points in all exceed the limit of %d", curves.points.size(), kMaxTotalPoints));
+  if (curves.offsets.back() != int64_t(curves.points.size()))
+    return absl::InvalidArgumentError(
+        absl::StrFormat("curves.offsets ends at %d, but there are %d points", curves.offsets.back(),
+                        curves.points.size()));
+  for (int64_t i = 0; i < n; ++i) {
+    const int64_t begin = curves.offsets[i], end = curves.offsets[i + 1];
+    if (end < begin || end > int64_t(curves.points.size()))
+      return absl::InvalidArgumentError(
+          absl::StrFormat("curve %d: offsets %d .. %d are out of order", i, begin, end));
+    if (end == begin)
+      return absl::InvalidArgumentError(absl::StrFormat("curve %d is empty (needs >= 1 point)", i));
+    if (end - begin > kMaxPointsPerCurve)
+      return absl::InvalidArgumentError(absl::StrFormat(
+          "curve %d: %d points exceed the limit of %d per curve", i, end - begin, kMaxPointsPerCurve));
+    for (int64_t k = begin; k < end; ++k)
+      if (!curves.points[k].allFinite())
+        return absl::InvalidArgumentError(absl::StrFormat("curve %d: point %d is not finite: %s", i,
+                                                          k - begin, PointString(curves.points[k])));
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<double> DirectedHausdorff(std::span<const Eigen::Vector3d> a,
+                                         std::span<const Eigen::Vector3d> b) {
+  CurveSet curves;
+  curves.Add(a);
+  curves.Add(b);
+  if (absl::Status s = ValidateCurves(curves); !s.ok()) return s;
+  return std::sqrt(DirectedSquared(Pack(curves, /*shuffle=*/true), 0, 1, 0.0));
+}
+
+absl::StatusOr<Eigen::MatrixXd> HausdorffMatrix(const CurveSet& curves, int threads) {
+  if (absl::Status s = ValidateCurves(curves); !s.ok()) return s;
+  const int64_t n = curves.size();
+  const PackedCurves packed = Pack(curves, /*shuffle=*/true);
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
+  const int num_threads = EffectiveThreads(threads);
+  // Rows first to last: row i has n - 1 - i pairs, so the dynamic schedule hands out the long rows
+  // first and the short ones fill the gaps at the end.
+#pragma omp parallel for schedule(dynamic, 1) num_threads(num_threads) if (num_threads != 1)
+  for (int64_t i = 0; i < n; ++i) {
+    for (int64_t j = i + 1; j < n; ++j) {
+      // The reverse direction only has to beat the forward one: starting it at h^2(i -> j)
+      // drops every point of j that cannot raise the symmetric maximum.
+      const double forward = DirectedSquared(packed, i, j, 0.0);
+      const double both = DirectedSquared(packed, j, i, forward);
+      h(i, j) = h(j, i) = std::sqrt(both);
+    }
+  }
+  return h;
+}
+
+absl::StatusOr<Eigen::MatrixXd> HausdorffMatrixBruteForce(const CurveSet& curves, int threads) {
+  if (absl::Status s = ValidateCurves(curves); !s.ok()) return s;
+  const int64_t n = curves.size();
+  const PackedCurves c = Pack(curves, /*shuffle=*/false);
+  int64_t max_count = 0;
+  for (int64_t i = 0; i < n; ++i) max_count = std::max(max_count, c.count[i]);
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
+  const int num_threads = EffectiveThreads(threads);
+#pragma omp parallel num_threads(num_threads) if (num_threads != 1)
+  {
+    std::vector<double> col_min(static_cast<size_t>(max_count));
+#pragma omp for schedule(dynamic, 1)
+    for (int64_t i = 0; i < n; ++i) {
+      const double* ax = c.x.data() + c.start[i];
+      const double* ay = c.y.data() + c.start[i];
+      const double* az = c.z.data() + c.start[i];
+      for (int64_t j = i + 1; j < n; ++j) {
+        const double* bx = c.x.data() + c.start[j];
+        const double* by = c.y.data() + c.start[j];
+        const double* bz = c.z.data() + c.start[j];
+        const int64_t mb = c.count[j];
+        std::fill(col_min.begin(), col_min.begin() + mb, kInf);
+        double row_max = 0;
+        for (int64_t k = 0; k < c.count[i]; ++k) {
+          const double px = ax[k], py = ay[k], pz = az[k];
+          double row_min = kInf;
+          double* cm = col_min.data();
+#pragma omp simd reduction(min : row_min)
+          for (int64_t l = 0; l < mb; ++l) {
+            const double d = SquaredDistance(px, py, pz, bx[l], by[l], bz[l]);
+            row_min = d < row_min ? d : row_min;
+            cm[l] = d < cm[l] ? d : cm[l];
+          }
+          row_max = std::max(row_max, row_min);
+        }
+        double col_max = 0;
+        for (int64_t l = 0; l < mb; ++l) col_max = std::max(col_max, col_min[l]);
+        h(i, j) = h(j, i) = std::sqrt(std::max(row_max, col_max));
+      }
+    }
+  }
+  return h;
+}
+
+}  // namespace clearflow::seeding
