@@ -59,3 +59,7 @@ clearflow_add_bench(reform_family_bench SOURCES reform_family_bench.cc
 # ~100k-triangle scroll and any stream surface .vtp given (1 and all threads).
 clearflow_add_bench(split_bench SOURCES split_bench.cc LIBS clearflow::splitting clearflow::io OpenMP::OpenMP_CXX)
 target_include_directories(split_bench PRIVATE ${PROJECT_SOURCE_DIR})
+
+# Symmetric Hausdorff matrix (Paper E's streamline dissimilarity): 1024 x 500-point polylines, the
+# exact early break on 1 and 2 threads against the brute force on 2, then 2000 x 500 (fast only).
+clearflow_add_bench(hausdorff_bench SOURCES hausdorff_bench.cc LIBS clearflow::seeding OpenMP::OpenMP_CXX)

@@ -39,25 +39,28 @@ uint64_t SplitMix64(uint64_t& state) {
   return z ^ (z >> 31);
 }
 
-// The curves as structure-of-arrays coordinates, each curve padded to a multiple of kBlock.
+// How many points of a curve are visited in random order before the rest go in curve order.
+constexpr int64_t kSample = 16;
+
+// The curves as structure-of-arrays coordinates in curve order, each curve padded to a multiple of
+// kBlock, with its bounding box and a fixed pseudo-random sample of its points.
 struct PackedCurves {
   std::vector<double> x, y, z;
   std::vector<int64_t> start;  // of curve i in x, y, z
   std::vector<int64_t> count;  // real points of curve i (the padding follows them)
   std::vector<Eigen::Vector3d> box_lo, box_hi;
+  std::vector<int64_t> sample;  // kSample point indices per curve (repeats when it is shorter)
   int64_t Padded(int64_t i) const { return (count[i] + kBlock - 1) / kBlock * kBlock; }
 };
 
-// Packs the curves; with `shuffle`, each curve's points in a fixed pseudo-random order (Taha &
-// Hanbury's random order: a sequential scan of the shuffled copy is a random-order scan of the
-// curve, with contiguous, vectorizable loads).
-PackedCurves Pack(const CurveSet& curves, bool shuffle) {
+PackedCurves Pack(const CurveSet& curves) {
   PackedCurves p;
   const int64_t n = curves.size();
   p.start.resize(n);
   p.count.resize(n);
   p.box_lo.resize(n);
   p.box_hi.resize(n);
+  p.sample.resize(n * kSample);
   int64_t total = 0;
   for (int64_t i = 0; i < n; ++i) {
     p.start[i] = total;
@@ -70,46 +73,65 @@ PackedCurves Pack(const CurveSet& curves, bool shuffle) {
   std::vector<int64_t> order;
   for (int64_t i = 0; i < n; ++i) {
     const std::span<const Eigen::Vector3d> c = curves.Curve(i);
-    order.resize(c.size());
-    for (size_t k = 0; k < c.size(); ++k) order[k] = int64_t(k);
-    if (shuffle) {
-      uint64_t state = kOrderSeed ^ (uint64_t(i) * 0x2545f4914f6cdd1dull);
-      for (size_t k = c.size(); k > 1; --k) std::swap(order[k - 1], order[SplitMix64(state) % k]);
-    }
+    const int64_t m = int64_t(c.size());
     Eigen::Vector3d lo = c[0], hi = c[0];
-    for (size_t k = 0; k < c.size(); ++k) {
-      const Eigen::Vector3d& q = c[order[k]];
-      p.x[p.start[i] + k] = q.x();
-      p.y[p.start[i] + k] = q.y();
-      p.z[p.start[i] + k] = q.z();
-      lo = lo.cwiseMin(q);
-      hi = hi.cwiseMax(q);
+    for (int64_t k = 0; k < m; ++k) {
+      p.x[p.start[i] + k] = c[k].x();
+      p.y[p.start[i] + k] = c[k].y();
+      p.z[p.start[i] + k] = c[k].z();
+      lo = lo.cwiseMin(c[k]);
+      hi = hi.cwiseMax(c[k]);
     }
     p.box_lo[i] = lo;
     p.box_hi[i] = hi;
+    // The first kSample draws of a Fisher-Yates shuffle.
+    order.resize(size_t(m));
+    for (int64_t k = 0; k < m; ++k) order[k] = k;
+    uint64_t state = kOrderSeed ^ (uint64_t(i) * 0x2545f4914f6cdd1dull);
+    for (int64_t k = 0; k < kSample; ++k) {
+      if (k < m) std::swap(order[k], order[k + int64_t(SplitMix64(state) % uint64_t(m - k))]);
+      p.sample[i * kSample + k] = order[k % m];
+    }
   }
   return p;
 }
 
-// The minimum squared distance from (px, py, pz) to curve b, scanned block by block; it stops as
-// soon as the minimum so far is below `threshold` (the early break) and then returns that partial
-// minimum, which is still below the threshold. Otherwise it returns the exact minimum.
+// The minimum squared distance from (px, py, pz) to the points of block `blk` of curve b.
+inline double BlockMin(const double* bx, const double* by, const double* bz, int64_t blk, double px,
+                       double py, double pz) {
+  double block_min = kInf;
+#pragma omp simd reduction(min : block_min)
+  for (int64_t k = blk * kBlock; k < (blk + 1) * kBlock; ++k) {
+    const double d = SquaredDistance(px, py, pz, bx[k], by[k], bz[k]);
+    block_min = d < block_min ? d : block_min;
+  }
+  return block_min;
+}
+
+// The minimum squared distance from (px, py, pz) to curve b, block by block outward from block
+// `*near` (the block where the previous point of a found a close point: along smooth curves the
+// next point's near points lie there too). It stops as soon as the minimum so far is below
+// `threshold` (the early break), sets *near to that block and returns the partial minimum, which is
+// still below the threshold. Otherwise every block is visited and it returns the exact minimum.
 double MinSquaredDistance(const PackedCurves& c, int64_t b, double px, double py, double pz,
-                          double threshold) {
+                          double threshold, int64_t* near) {
   const double* bx = c.x.data() + c.start[b];
   const double* by = c.y.data() + c.start[b];
   const double* bz = c.z.data() + c.start[b];
-  const int64_t padded = c.Padded(b);
-  double dmin = kInf;
-  for (int64_t j = 0; j < padded; j += kBlock) {
-    double block_min = kInf;
-#pragma omp simd reduction(min : block_min)
-    for (int64_t k = j; k < j + kBlock; ++k) {
-      const double d = SquaredDistance(px, py, pz, bx[k], by[k], bz[k]);
-      block_min = d < block_min ? d : block_min;
+  const int64_t blocks = c.Padded(b) / kBlock;
+  double dmin = BlockMin(bx, by, bz, *near, px, py, pz);
+  if (dmin < threshold) return dmin;
+  // Alternate above and below the start block until both sides run out.
+  for (int64_t up = *near + 1, down = *near - 1; up < blocks || down >= 0;) {
+    for (int side = 0; side < 2; ++side) {
+      const int64_t blk = side == 0 ? up++ : down--;
+      if (blk < 0 || blk >= blocks) continue;
+      dmin = std::min(dmin, BlockMin(bx, by, bz, blk, px, py, pz));
+      if (dmin < threshold) {
+        *near = blk;
+        return dmin;
+      }
     }
-    dmin = block_min < dmin ? block_min : dmin;
-    if (dmin < threshold) break;
   }
   return dmin;
 }
@@ -131,10 +153,12 @@ double SquaredDistanceToBox(double px, double py, double pz, const Eigen::Vector
 // sqrt(t), so its nearest distance is below t <= H and it cannot be the maximum. The point where
 // the maximum is attained (if it exceeds the threshold) has no point of b closer than H >= t, so it
 // is never dropped, and its minimum is taken over all of b: the very double the brute force gets.
+// Which points are visited in which order, and where each scan starts, only changes the time.
 //
-// Order: first the point of a farthest from b's bounding box (likely the maximum, so that t is
-// large early and most points are dropped after one block), then a's shuffled order, whose
-// running maximum is renewed only ~ln(m) times in expectation (Taha & Hanbury).
+// Order: first the point of a farthest from b's bounding box (likely the maximum), then a's fixed
+// random sample (Taha & Hanbury's random order: the running maximum reaches the top of the
+// distribution after a few points, so later points are mostly dropped after one block), then every
+// point in curve order, each scan starting where the previous one broke off.
 double DirectedSquared(const PackedCurves& c, int64_t a, int64_t b, double threshold) {
   const double* ax = c.x.data() + c.start[a];
   const double* ay = c.y.data() + c.start[a];
@@ -150,13 +174,22 @@ double DirectedSquared(const PackedCurves& c, int64_t a, int64_t b, double thres
     }
   }
   double t = threshold;
+  int64_t near = 0, record = -1;  // record: the point whose exact minimum t is
   auto visit = [&](int64_t i) {
-    const double d = MinSquaredDistance(c, b, ax[i], ay[i], az[i], t);
-    if (d >= t) t = d;  // not dropped: d is the exact minimum
+    const double d = MinSquaredDistance(c, b, ax[i], ay[i], az[i], t, &near);
+    if (d >= t) {  // not dropped: d is the exact minimum
+      t = d;
+      record = i;
+    }
   };
   visit(first);
+  const int64_t* sample = c.sample.data() + a * kSample;
+  for (int64_t k = 0; k < kSample; ++k) visit(sample[k]);
+  // The earlier points are visited again (a lookup costs more than dropping them), except the
+  // current record, which would need a full scan to learn nothing new.
+  const int64_t skip = record;
   for (int64_t i = 0; i < m; ++i)
-    if (i != first) visit(i);
+    if (i != skip) visit(i);
   return t;
 }
 
@@ -208,13 +241,13 @@ absl::StatusOr<double> DirectedHausdorff(std::span<const Eigen::Vector3d> a,
   curves.Add(a);
   curves.Add(b);
   if (absl::Status s = ValidateCurves(curves); !s.ok()) return s;
-  return std::sqrt(DirectedSquared(Pack(curves, /*shuffle=*/true), 0, 1, 0.0));
+  return std::sqrt(DirectedSquared(Pack(curves), 0, 1, 0.0));
 }
 
 absl::StatusOr<Eigen::MatrixXd> HausdorffMatrix(const CurveSet& curves, int threads) {
   if (absl::Status s = ValidateCurves(curves); !s.ok()) return s;
   const int64_t n = curves.size();
-  const PackedCurves packed = Pack(curves, /*shuffle=*/true);
+  const PackedCurves packed = Pack(curves);
   Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
   const int num_threads = EffectiveThreads(threads);
   // Rows first to last: row i has n - 1 - i pairs, so the dynamic schedule hands out the long rows
@@ -235,7 +268,7 @@ absl::StatusOr<Eigen::MatrixXd> HausdorffMatrix(const CurveSet& curves, int thre
 absl::StatusOr<Eigen::MatrixXd> HausdorffMatrixBruteForce(const CurveSet& curves, int threads) {
   if (absl::Status s = ValidateCurves(curves); !s.ok()) return s;
   const int64_t n = curves.size();
-  const PackedCurves c = Pack(curves, /*shuffle=*/false);
+  const PackedCurves c = Pack(curves);
   int64_t max_count = 0;
   for (int64_t i = 0; i < n; ++i) max_count = std::max(max_count, c.count[i]);
   Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
