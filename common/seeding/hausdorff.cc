@@ -50,6 +50,8 @@ struct PackedCurves {
   std::vector<int64_t> count;  // real points of curve i (the padding follows them)
   std::vector<Eigen::Vector3d> box_lo, box_hi;
   std::vector<int64_t> sample;  // kSample point indices per curve (repeats when it is shorter)
+  // The bounding box of each block's real points, by block (start[i] / kBlock is curve i's first).
+  std::vector<double> lo_x, lo_y, lo_z, hi_x, hi_y, hi_z;
   int64_t Padded(int64_t i) const { return (count[i] + kBlock - 1) / kBlock * kBlock; }
 };
 
@@ -70,6 +72,8 @@ PackedCurves Pack(const CurveSet& curves) {
   p.x.assign(total, kInf);
   p.y.assign(total, kInf);
   p.z.assign(total, kInf);
+  for (std::vector<double>* v : {&p.lo_x, &p.lo_y, &p.lo_z, &p.hi_x, &p.hi_y, &p.hi_z})
+    v->assign(total / kBlock, 0.0);
   std::vector<int64_t> order;
   for (int64_t i = 0; i < n; ++i) {
     const std::span<const Eigen::Vector3d> c = curves.Curve(i);
@@ -84,6 +88,16 @@ PackedCurves Pack(const CurveSet& curves) {
     }
     p.box_lo[i] = lo;
     p.box_hi[i] = hi;
+    for (int64_t k = 0; k < m; k += kBlock) {
+      Eigen::Vector3d blo = c[k], bhi = c[k];
+      for (int64_t l = k; l < std::min(m, k + kBlock); ++l) {
+        blo = blo.cwiseMin(c[l]);
+        bhi = bhi.cwiseMax(c[l]);
+      }
+      const int64_t blk = (p.start[i] + k) / kBlock;
+      p.lo_x[blk] = blo.x(), p.lo_y[blk] = blo.y(), p.lo_z[blk] = blo.z();
+      p.hi_x[blk] = bhi.x(), p.hi_y[blk] = bhi.y(), p.hi_z[blk] = bhi.z();
+    }
     // The first kSample draws of a Fisher-Yates shuffle.
     order.resize(size_t(m));
     for (int64_t k = 0; k < m; ++k) order[k] = k;
@@ -94,6 +108,18 @@ PackedCurves Pack(const CurveSet& curves) {
     }
   }
   return p;
+}
+
+// Squared distance from p to the box [lo, hi] (0 inside). It is a lower bound of SquaredDistance
+// from p to every point in the box, in floating point too, not just in exact arithmetic: each gap
+// is fl(lo - p) <= fl(q - p) (or the mirror) for the very coordinates q the box was taken from,
+// since rounding is monotone, and the squares and the sums in the same order keep <= (no FMA).
+inline double SquaredDistanceToBox(double px, double py, double pz, double lox, double loy,
+                                   double loz, double hix, double hiy, double hiz) {
+  const double gx = std::max({lox - px, px - hix, 0.0});
+  const double gy = std::max({loy - py, py - hiy, 0.0});
+  const double gz = std::max({loz - pz, pz - hiz, 0.0});
+  return gx * gx + gy * gy + gz * gz;
 }
 
 // The minimum squared distance from (px, py, pz) to the points of block `blk` of curve b.
@@ -119,6 +145,7 @@ double MinSquaredDistance(const PackedCurves& c, int64_t b, double px, double py
   const double* by = c.y.data() + c.start[b];
   const double* bz = c.z.data() + c.start[b];
   const int64_t blocks = c.Padded(b) / kBlock;
+  const int64_t first_block = c.start[b] / kBlock;
   double dmin = BlockMin(bx, by, bz, *near, px, py, pz);
   if (dmin < threshold) return dmin;
   // Alternate above and below the start block until both sides run out.
@@ -126,6 +153,13 @@ double MinSquaredDistance(const PackedCurves& c, int64_t b, double px, double py
     for (int side = 0; side < 2; ++side) {
       const int64_t blk = side == 0 ? up++ : down--;
       if (blk < 0 || blk >= blocks) continue;
+      // A block whose box is farther than the minimum so far holds neither the minimum nor a
+      // point below the threshold (the minimum so far is not below it): skip it. The bound is
+      // exact in floating point (above); the margin only guards against a compiler's rounding.
+      const int64_t g = first_block + blk;
+      if (SquaredDistanceToBox(px, py, pz, c.lo_x[g], c.lo_y[g], c.lo_z[g], c.hi_x[g], c.hi_y[g],
+                               c.hi_z[g]) * (1 - 1e-12) > dmin)
+        continue;
       dmin = std::min(dmin, BlockMin(bx, by, bz, blk, px, py, pz));
       if (dmin < threshold) {
         *near = blk;
@@ -134,16 +168,6 @@ double MinSquaredDistance(const PackedCurves& c, int64_t b, double px, double py
     }
   }
   return dmin;
-}
-
-// Squared distance from p to the box [lo, hi] (0 inside): a lower bound of p's distance to any
-// point of the box's curve. Used only to choose which point goes first, never to drop one.
-double SquaredDistanceToBox(double px, double py, double pz, const Eigen::Vector3d& lo,
-                            const Eigen::Vector3d& hi) {
-  const double gx = std::max({lo.x() - px, px - hi.x(), 0.0});
-  const double gy = std::max({lo.y() - py, py - hi.y(), 0.0});
-  const double gz = std::max({lo.z() - pz, pz - hi.z(), 0.0});
-  return gx * gx + gy * gy + gz * gz;
 }
 
 // max(threshold, h^2(a -> b)) exactly, for threshold >= 0 (0 gives h^2(a -> b) itself).
@@ -167,7 +191,9 @@ double DirectedSquared(const PackedCurves& c, int64_t a, int64_t b, double thres
   int64_t first = 0;
   double first_bound = -1;
   for (int64_t i = 0; i < m; ++i) {
-    const double bound = SquaredDistanceToBox(ax[i], ay[i], az[i], c.box_lo[b], c.box_hi[b]);
+    const Eigen::Vector3d &lo = c.box_lo[b], &hi = c.box_hi[b];
+    const double bound =
+        SquaredDistanceToBox(ax[i], ay[i], az[i], lo.x(), lo.y(), lo.z(), hi.x(), hi.y(), hi.z());
     if (bound > first_bound) {
       first_bound = bound;
       first = i;
