@@ -134,22 +134,32 @@ inline double BlockMin(const double* bx, const double* by, const double* bz, int
   return block_min;
 }
 
-// The minimum squared distance from (px, py, pz) to curve b, block by block outward from block
-// `*near` (the block where the previous point of a found a close point: along smooth curves the
-// next point's near points lie there too). It stops as soon as the minimum so far is below
-// `threshold` (the early break), sets *near to that block and returns the partial minimum, which is
-// still below the threshold. Otherwise every block is visited and it returns the exact minimum.
+// The first point of block `blk` closer than the threshold (the block's minimum is below it).
+int64_t FirstBelow(const double* bx, const double* by, const double* bz, int64_t blk, double px,
+                   double py, double pz, double threshold) {
+  for (int64_t k = blk * kBlock; k < (blk + 1) * kBlock; ++k)
+    if (SquaredDistance(px, py, pz, bx[k], by[k], bz[k]) < threshold) return k;
+  return blk * kBlock;
+}
+
+// The minimum squared distance from (px, py, pz) to curve b. It stops as soon as the minimum so far
+// is below `threshold` (the early break), sets *near to the point that broke and returns the
+// partial minimum, which is still below the threshold. Otherwise every point is accounted for and
+// it returns the exact minimum. The search starts at *near, the point that dropped the previous
+// point of a (along smooth curves it is usually close enough for this one too), then goes block by
+// block outward from there.
 double MinSquaredDistance(const PackedCurves& c, int64_t b, double px, double py, double pz,
                           double threshold, int64_t* near) {
   const double* bx = c.x.data() + c.start[b];
   const double* by = c.y.data() + c.start[b];
   const double* bz = c.z.data() + c.start[b];
+  double dmin = SquaredDistance(px, py, pz, bx[*near], by[*near], bz[*near]);
+  if (dmin < threshold) return dmin;
   const int64_t blocks = c.Padded(b) / kBlock;
   const int64_t first_block = c.start[b] / kBlock;
-  double dmin = BlockMin(bx, by, bz, *near, px, py, pz);
-  if (dmin < threshold) return dmin;
+  const int64_t start = *near / kBlock;
   // Alternate above and below the start block until both sides run out.
-  for (int64_t up = *near + 1, down = *near - 1; up < blocks || down >= 0;) {
+  for (int64_t up = start, down = start - 1; up < blocks || down >= 0;) {
     for (int side = 0; side < 2; ++side) {
       const int64_t blk = side == 0 ? up++ : down--;
       if (blk < 0 || blk >= blocks) continue;
@@ -162,7 +172,7 @@ double MinSquaredDistance(const PackedCurves& c, int64_t b, double px, double py
         continue;
       dmin = std::min(dmin, BlockMin(bx, by, bz, blk, px, py, pz));
       if (dmin < threshold) {
-        *near = blk;
+        *near = FirstBelow(bx, by, bz, blk, px, py, pz, threshold);
         return dmin;
       }
     }
