@@ -145,16 +145,15 @@ int64_t FirstBelow(const double* bx, const double* by, const double* bz, int64_t
 // The minimum squared distance from (px, py, pz) to curve b. It stops as soon as the minimum so far
 // is below `threshold` (the early break), sets *near to the point that broke and returns the
 // partial minimum, which is still below the threshold. Otherwise every point is accounted for and
-// it returns the exact minimum. The search starts at *near, the point that dropped the previous
-// point of a (along smooth curves it is usually close enough for this one too), then goes block by
-// block outward from there.
+// it returns the exact minimum. The search goes block by block outward from the block of *near, the
+// point that dropped the previous point of a (along smooth curves this one's near points lie there
+// too; the caller has tested *near itself).
 double MinSquaredDistance(const PackedCurves& c, int64_t b, double px, double py, double pz,
                           double threshold, int64_t* near) {
   const double* bx = c.x.data() + c.start[b];
   const double* by = c.y.data() + c.start[b];
   const double* bz = c.z.data() + c.start[b];
-  double dmin = SquaredDistance(px, py, pz, bx[*near], by[*near], bz[*near]);
-  if (dmin < threshold) return dmin;
+  double dmin = kInf;
   const int64_t blocks = c.Padded(b) / kBlock;
   const int64_t first_block = c.start[b] / kBlock;
   const int64_t start = *near / kBlock;
@@ -198,10 +197,26 @@ double DirectedSquared(const PackedCurves& c, int64_t a, int64_t b, double thres
   const double* ay = c.y.data() + c.start[a];
   const double* az = c.z.data() + c.start[a];
   const int64_t m = c.count[a];
-  int64_t first = 0;
+  // The farthest point from b's box, found block by block: the block of a that may reach farthest
+  // outside it (per axis, how far the block's box sticks out), then its farthest point.
+  const Eigen::Vector3d &lo = c.box_lo[b], &hi = c.box_hi[b];
+  const int64_t a_first_block = c.start[a] / kBlock, a_blocks = c.Padded(a) / kBlock;
+  int64_t far_block = 0;
+  double far_reach = -1;
+  for (int64_t blk = 0; blk < a_blocks; ++blk) {
+    const int64_t g = a_first_block + blk;
+    const double rx = std::max(std::max(lo.x() - c.lo_x[g], c.hi_x[g] - hi.x()), 0.0);
+    const double ry = std::max(std::max(lo.y() - c.lo_y[g], c.hi_y[g] - hi.y()), 0.0);
+    const double rz = std::max(std::max(lo.z() - c.lo_z[g], c.hi_z[g] - hi.z()), 0.0);
+    const double reach = rx * rx + ry * ry + rz * rz;
+    if (reach > far_reach) {
+      far_reach = reach;
+      far_block = blk;
+    }
+  }
+  int64_t first = far_block * kBlock;
   double first_bound = -1;
-  for (int64_t i = 0; i < m; ++i) {
-    const Eigen::Vector3d &lo = c.box_lo[b], &hi = c.box_hi[b];
+  for (int64_t i = far_block * kBlock; i < std::min(m, (far_block + 1) * kBlock); ++i) {
     const double bound =
         SquaredDistanceToBox(ax[i], ay[i], az[i], lo.x(), lo.y(), lo.z(), hi.x(), hi.y(), hi.z());
     if (bound > first_bound) {
@@ -211,7 +226,12 @@ double DirectedSquared(const PackedCurves& c, int64_t a, int64_t b, double thres
   }
   double t = threshold;
   int64_t near = 0, record = -1;  // record: the point whose exact minimum t is
+  const double* bx = c.x.data() + c.start[b];
+  const double* by = c.y.data() + c.start[b];
+  const double* bz = c.z.data() + c.start[b];
   auto visit = [&](int64_t i) {
+    // Most points are dropped by the point that dropped the previous one: test it here, inline.
+    if (SquaredDistance(ax[i], ay[i], az[i], bx[near], by[near], bz[near]) < t) return;
     const double d = MinSquaredDistance(c, b, ax[i], ay[i], az[i], t, &near);
     if (d >= t) {  // not dropped: d is the exact minimum
       t = d;
