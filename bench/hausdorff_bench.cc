@@ -169,7 +169,8 @@ int main(int argc, char** argv) {
     std::printf("  brute force 2 threads / fast 1 thread:  %.1fx wall\n", bf2.wall_s / fast1.wall_s);
   }
   std::printf("  matrices bitwise equal: %s\n", same ? "yes" : "NO");
-  std::printf("  anchors (RESULTS.md, quiet machine): scipy 169.4 s -> %.0fx; OpenMP brute force 2 threads "
+  if (n == 1024 && (m == 500 || !input.empty()))
+    std::printf("  anchors (RESULTS.md, quiet machine): scipy 169.4 s -> %.0fx; OpenMP brute force 2 threads "
               "24.2 s -> %.1fx (fast, 2 threads, wall)\n",
               169.369 / fast2.wall_s, 24.201 / fast2.wall_s);
   Stats(fast2.h);

@@ -134,6 +134,17 @@ inline double BlockMin(const double* bx, const double* by, const double* bz, int
   return block_min;
 }
 
+// Squared distance from q to the farthest corner of the box [lo, hi]: an upper bound of
+// SquaredDistance from q to every point in the box, in floating point too (for each coordinate p
+// between lo and hi, |fl(p - q)| <= max(|fl(lo - q)|, |fl(hi - q)|) since rounding is monotone).
+inline double FarthestSquaredDistanceInBox(double qx, double qy, double qz, double lox, double loy,
+                                           double loz, double hix, double hiy, double hiz) {
+  const double fx = std::max(std::abs(lox - qx), std::abs(hix - qx));
+  const double fy = std::max(std::abs(loy - qy), std::abs(hiy - qy));
+  const double fz = std::max(std::abs(loz - qz), std::abs(hiz - qz));
+  return fx * fx + fy * fy + fz * fz;
+}
+
 // The first point of block `blk` closer than the threshold (the block's minimum is below it).
 int64_t FirstBelow(const double* bx, const double* by, const double* bz, int64_t blk, double px,
                    double py, double pz, double threshold) {
@@ -244,8 +255,16 @@ double DirectedSquared(const PackedCurves& c, int64_t a, int64_t b, double thres
   // The earlier points are visited again (a lookup costs more than dropping them), except the
   // current record, which would need a full scan to learn nothing new.
   const int64_t skip = record;
-  for (int64_t i = 0; i < m; ++i)
-    if (i != skip) visit(i);
+  for (int64_t blk = 0; blk < a_blocks; ++blk) {
+    // A whole block is dropped at once when even its box's farthest corner is closer than the
+    // running maximum to the near point (an upper bound that holds in floating point, below).
+    const int64_t g = a_first_block + blk;
+    if (FarthestSquaredDistanceInBox(bx[near], by[near], bz[near], c.lo_x[g], c.lo_y[g], c.lo_z[g],
+                                     c.hi_x[g], c.hi_y[g], c.hi_z[g]) < t)
+      continue;
+    for (int64_t i = blk * kBlock; i < std::min(m, (blk + 1) * kBlock); ++i)
+      if (i != skip) visit(i);
+  }
   return t;
 }
 
