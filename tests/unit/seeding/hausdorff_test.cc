@@ -92,6 +92,32 @@ TEST(HausdorffMatrix, EqualsBruteForceBitwiseOnRandomCurves) {
   }
 }
 
+// Lattice points (many exactly equal distances, so every strict / non-strict comparison in the
+// pruning is hit by ties), duplicates, and curves far from the origin (large coordinates, small
+// differences), all against the brute force bit for bit.
+TEST(HausdorffMatrix, EqualsBruteForceWithTiesDuplicatesAndLargeCoordinates) {
+  std::mt19937_64 rng(42);
+  std::uniform_int_distribution<int> cell(0, 4), count(1, 150);
+  CurveSet curves;
+  for (int i = 0; i < 25; ++i) {
+    std::vector<Eigen::Vector3d> pts;
+    const int m = count(rng);
+    for (int k = 0; k < m; ++k) pts.emplace_back(cell(rng), cell(rng), cell(rng));
+    curves.Add(pts);
+  }
+  curves.Add(std::vector<Eigen::Vector3d>(70, Eigen::Vector3d(2, 2, 2)));
+  for (int i = 0; i < 10; ++i) {
+    std::vector<Eigen::Vector3d> pts = RandomWalk(rng, 100 + 37 * i);
+    for (Eigen::Vector3d& p : pts) p = p * 1e-3 + Eigen::Vector3d(1e6, -3e5, 7e4);
+    curves.Add(pts);
+  }
+  const absl::StatusOr<Eigen::MatrixXd> brute = HausdorffMatrixBruteForce(curves, 2);
+  const absl::StatusOr<Eigen::MatrixXd> fast = HausdorffMatrix(curves, 2);
+  ASSERT_TRUE(brute.ok());
+  ASSERT_TRUE(fast.ok());
+  ExpectBitwiseEqual(*fast, *brute);
+}
+
 TEST(HausdorffMatrix, EqualsTheDefinition) {
   const CurveSet curves = RandomCurves(11, 12, 1, 90);
   const absl::StatusOr<Eigen::MatrixXd> fast = HausdorffMatrix(curves, 2);
