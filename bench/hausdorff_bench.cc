@@ -96,8 +96,8 @@ Timing Time(const char* label, int64_t n, F&& run) {
   }
   t.h = std::move(*h);
   const double pairs = double(n) * double(n - 1) / 2;
-  std::printf("  %-34s wall %8.3f s  cpu %8.3f s  (cpu/wall %.2f, %.2f us/pair wall)\n", label,
-              t.wall_s, t.cpu_s, t.cpu_s / t.wall_s, 1e6 * t.wall_s / pairs);
+  std::printf("  %-34s wall %8.3f s  cpu %8.3f s  (cpu/wall %.2f, %.2f us/pair wall)\n", label, t.wall_s,
+              t.cpu_s, t.cpu_s / t.wall_s, 1e6 * t.wall_s / pairs);
   std::fflush(stdout);
   return t;
 }
@@ -127,12 +127,17 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "--n") n = std::atoi(value());
-    else if (a == "--m") m = std::atoi(value());
-    else if (a == "--big-n") big_n = std::atoi(value());
-    else if (a == "--input") input = value();
-    else if (a == "--no-brute") brute = false;
-    else {
+    if (a == "--n") {
+      n = std::atoi(value());
+    } else if (a == "--m") {
+      m = std::atoi(value());
+    } else if (a == "--big-n") {
+      big_n = std::atoi(value());
+    } else if (a == "--input") {
+      input = value();
+    } else if (a == "--no-brute") {
+      brute = false;
+    } else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 2;
     }
@@ -164,15 +169,16 @@ int main(int argc, char** argv) {
     const Timing bf2 =
         Time("brute force (one pass), 2 threads", n, [&] { return HausdorffMatrixBruteForce(curves, 2); });
     same = same && std::memcmp(fast1.h.data(), bf2.h.data(), sizeof(double) * size_t(bf2.h.size())) == 0;
-    std::printf("  brute force 2 threads / fast 2 threads: %.1fx wall, %.1fx cpu\n", bf2.wall_s / fast2.wall_s,
-                bf2.cpu_s / fast2.cpu_s);
+    std::printf("  brute force 2 threads / fast 2 threads: %.1fx wall, %.1fx cpu\n",
+                bf2.wall_s / fast2.wall_s, bf2.cpu_s / fast2.cpu_s);
     std::printf("  brute force 2 threads / fast 1 thread:  %.1fx wall\n", bf2.wall_s / fast1.wall_s);
   }
   std::printf("  matrices bitwise equal: %s\n", same ? "yes" : "NO");
   if (n == 1024 && (m == 500 || !input.empty()))
-    std::printf("  anchors (RESULTS.md, quiet machine): scipy 169.4 s -> %.0fx; OpenMP brute force 2 threads "
-              "24.2 s -> %.1fx (fast, 2 threads, wall)\n",
-              169.369 / fast2.wall_s, 24.201 / fast2.wall_s);
+    std::printf(
+        "  anchors (RESULTS.md, quiet machine): scipy 169.4 s -> %.0fx; OpenMP brute force 2 threads "
+        "24.2 s -> %.1fx (fast, 2 threads, wall)\n",
+        169.369 / fast2.wall_s, 24.201 / fast2.wall_s);
   Stats(fast2.h);
 
   if (big_n > 0 && input.empty()) {

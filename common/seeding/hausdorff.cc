@@ -41,8 +41,8 @@ inline double SquaredDistance(double px, double py, double pz, double qx, double
 // from p to every point in the box, in floating point too, not just in exact arithmetic: each gap
 // is fl(lo - p) <= fl(q - p) (or the mirror) for the very coordinates q the box was taken from,
 // since rounding is monotone, and the squares and the sums in the same order keep <= (no FMA).
-inline double SquaredDistanceToBox(double px, double py, double pz, double lox, double loy,
-                                   double loz, double hix, double hiy, double hiz) {
+inline double SquaredDistanceToBox(double px, double py, double pz, double lox, double loy, double loz,
+                                   double hix, double hiy, double hiz) {
   const double gx = std::max(std::max(lox - px, px - hix), 0.0);
   const double gy = std::max(std::max(loy - py, py - hiy), 0.0);
   const double gz = std::max(std::max(loz - pz, pz - hiz), 0.0);
@@ -90,8 +90,7 @@ struct Boxes {
     return SquaredDistanceToBox(px, py, pz, lo_x[k], lo_y[k], lo_z[k], hi_x[k], hi_y[k], hi_z[k]);
   }
   double Upper(int64_t k, double qx, double qy, double qz) const {
-    return FarthestSquaredDistanceInBox(qx, qy, qz, lo_x[k], lo_y[k], lo_z[k], hi_x[k], hi_y[k],
-                                        hi_z[k]);
+    return FarthestSquaredDistanceInBox(qx, qy, qz, lo_x[k], lo_y[k], lo_z[k], hi_x[k], hi_y[k], hi_z[k]);
   }
   // How far box k sticks out of box j of `other` (squared, per axis the larger overhang): how far
   // box k's points may be from other's box j. Used to order the visits only.
@@ -179,8 +178,8 @@ inline double BlockMin(const double* bx, const double* by, const double* bz, int
 }
 
 // The first point of block `blk` closer than the threshold (the block's minimum is below it).
-int64_t FirstBelow(const double* bx, const double* by, const double* bz, int64_t blk, double px,
-                   double py, double pz, double threshold) {
+int64_t FirstBelow(const double* bx, const double* by, const double* bz, int64_t blk, double px, double py,
+                   double pz, double threshold) {
   for (int64_t k = blk * kBlock; k < (blk + 1) * kBlock; ++k)
     if (SquaredDistance(px, py, pz, bx[k], by[k], bz[k]) < threshold) return k;
   return blk * kBlock;
@@ -195,8 +194,8 @@ int64_t FirstBelow(const double* bx, const double* by, const double* bz, int64_t
 //
 // A (super-)block whose box is farther than the minimum so far is skipped: it holds neither the
 // minimum nor a point below the threshold (the minimum so far is not below it).
-double MinSquaredDistance(const PackedCurves& c, int64_t b, double px, double py, double pz,
-                          double threshold, int64_t* near) {
+double MinSquaredDistance(const PackedCurves& c, int64_t b, double px, double py, double pz, double threshold,
+                          int64_t* near) {
   const double* bx = c.x.data() + c.start[b];
   const double* by = c.y.data() + c.start[b];
   const double* bz = c.z.data() + c.start[b];
@@ -238,7 +237,8 @@ int64_t LikelyFarthest(const PackedCurves& c, int64_t a, int64_t b) {
       if (const double s = score(k); s > top) top = s, arg = k;
     return arg;
   };
-  const int64_t sup = best(0, supers, [&](int64_t k) { return c.supers.Reach(first_super + k, c.curves, b); });
+  const int64_t sup =
+      best(0, supers, [&](int64_t k) { return c.supers.Reach(first_super + k, c.curves, b); });
   const int64_t blk = best(sup * kSuper, std::min(blocks, (sup + 1) * kSuper),
                            [&](int64_t k) { return c.blocks.Reach(first_block + k, c.curves, b); });
   const double* ax = c.x.data() + c.start[a];
@@ -320,12 +320,11 @@ absl::Status ValidateCurves(const CurveSet& curves) {
     return absl::InvalidArgumentError(
         absl::StrFormat("curves: %d curves exceed the limit of %d", n, kMaxCurves));
   if (int64_t(curves.points.size()) > kMaxTotalPoints)
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "curves: %d points in all exceed the limit of %d", curves.points.size(), kMaxTotalPoints));
+    return absl::InvalidArgumentError(absl::StrFormat("curves: %d points in all exceed the limit of %d",
+                                                      curves.points.size(), kMaxTotalPoints));
   if (curves.offsets.back() != int64_t(curves.points.size()))
-    return absl::InvalidArgumentError(
-        absl::StrFormat("curves.offsets ends at %d, but there are %d points", curves.offsets.back(),
-                        curves.points.size()));
+    return absl::InvalidArgumentError(absl::StrFormat("curves.offsets ends at %d, but there are %d points",
+                                                      curves.offsets.back(), curves.points.size()));
   for (int64_t i = 0; i < n; ++i) {
     const int64_t begin = curves.offsets[i], end = curves.offsets[i + 1];
     if (end < begin || end > int64_t(curves.points.size()))
