@@ -27,8 +27,11 @@ inline mesh::PolyData ExtrudedSheet(const std::function<Eigen::Vector2d(double)>
     for (int j = 0; j < nz; ++j)
       m.points.push_back(math::Vec3f(float(p.x()), float(p.y()), float(height * j / (nz - 1))));
   }
-  auto& q = m.PointArray("q", 1).values;
-  auto& t = m.PointArray("time", 1).values;
+  // Both arrays first: adding one may move the other (point_data grows).
+  m.PointArray("q", 1);
+  m.PointArray("time", 1);
+  std::vector<float>& q = m.point_data[0].values;
+  std::vector<float>& t = m.point_data[1].values;
   for (int i = 0; i < ns; ++i)
     for (int j = 0; j < nz; ++j) {
       q[size_t(i * nz + j)] = float(double(j) / (nz - 1));
