@@ -224,11 +224,4 @@ absl::StatusOr<IsoCut> CutAlongIsoLine(const SurfacePiece& piece, std::string_vi
   return out;
 }
 
-mesh::PolyData CurveToPolyData(const IsoCut& cut) {
-  mesh::PolyData out = PieceToPolyData(cut.curve_points);
-  for (const auto& line : cut.polylines)
-    out.AddLine(line);
-  return out;
-}
-
 }  // namespace clearflow::splitting

@@ -11,7 +11,6 @@
 #include <string_view>
 
 #include "absl/status/statusor.h"
-#include "common/mesh/poly_data.h"
 #include "common/splitting/surface_piece.h"
 
 namespace clearflow::splitting {
@@ -29,8 +28,5 @@ struct IsoCut {
 // InvalidArgument when `array` is not a scalar point array of the piece, or c is not finite. A c
 // outside the array's range leaves one piece empty.
 absl::StatusOr<IsoCut> CutAlongIsoLine(const SurfacePiece& piece, std::string_view array, double c);
-
-// The curve as VTK polylines (float points, the arrays as point data).
-mesh::PolyData CurveToPolyData(const IsoCut& cut);
 
 }  // namespace clearflow::splitting

@@ -57,6 +57,8 @@ class CliSuite : public ::testing::Test {
     if (!error.is_object() || !error.contains("field_violations")) return "";
     return error["field_violations"][0].value("field", "");
   }
+  // A new session's name ("sessions/ID").
+  static std::string NewSession() { return CliJson({"session-create"}).at("name"); }
   // A file in the suite's scratch folder.
   static std::string Path(const std::string& name) { return (dir_ / name).string(); }
 

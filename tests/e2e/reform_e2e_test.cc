@@ -27,13 +27,6 @@ constexpr char kGyre[] = "builtin/double_gyre";
 
 class ReformE2eTest : public CliSuite {
  protected:
-  static std::string NewSession() {
-    const CommandResult r = Cli({"session-create"});
-    EXPECT_EQ(r.exit_code, 0) << r.err;
-    std::string name = r.out;
-    while (!name.empty() && (name.back() == '\n' || name.back() == ' ')) name.pop_back();
-    return name;
-  }
   // Five time surfaces of the double gyre from a vertical strip (developable members: the
   // slab's flow has no z component), vorticity sampled at every vertex.
   static json GyreFamily(const std::string& session) {

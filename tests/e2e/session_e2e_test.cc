@@ -25,7 +25,6 @@ class SessionE2eTest : public CliSuite {
     StartServer({});
     std::ofstream(dir_ / "seeds.csv") << "0.1,0.2,0.3\n-0.5,0.5,0.0\n0.0,-0.3,0.6\n";
   }
-  static std::string NewSession() { return CliJson({"session-create"}).at("name"); }
   static std::string Streamlines(const std::string& session) {
     return CliJson({"streamlines", "builtin/saddle", "--seeds", (dir_ / "seeds.csv").string(),
                     "--step", "0.05", "--session", session})

@@ -25,13 +25,6 @@ const std::string kScroll = std::string(CLEARFLOW_SHARED_DIR) + "/anchors/algos/
 
 class SplitE2eTest : public CliSuite {
  protected:
-  static std::string NewSession() {
-    const CommandResult r = Cli({"session-create"});
-    EXPECT_EQ(r.exit_code, 0) << r.err;
-    std::string name = r.out;
-    while (!name.empty() && (name.back() == '\n' || name.back() == ' ')) name.pop_back();
-    return name;
-  }
   // The issue's stream surface of the ABC flow.
   static std::string AbcSurface(const std::string& s) {
     const json r = CliJson({"stream-surface", "builtin/abc", "--seed-line", "1,2,3.14159:5,2,3.14159", "--length",

@@ -32,7 +32,6 @@ class VisibilityE2eTest : public CliSuite {
     ASSERT_TRUE(io::WriteVtp(outer_, Path("outer.vtp")).ok());
     ASSERT_TRUE(io::WriteVtp(inner_, Path("inner.vtp")).ok());
   }
-  static std::string NewSession() { return CliJson({"session-create"}).at("name"); }
   static std::string Import(const std::string& session, const std::string& file) {
     return CliJson({"import", "--session", session, Path(file)}).at("object");
   }

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
@@ -45,10 +46,17 @@ json VisibilityJson(const v1::SplitVisibility& v) {
           {"height", v.height()}};
 }
 
+// The colour index of each node's cut: the order the cuts were made in.
+std::map<uint32_t, int> CutOrder(const v1::SplitSurfaceResponse& r) {
+  std::map<uint32_t, int> order;
+  for (const v1::SplitNodeInfo& n : r.nodes())
+    if (n.has_cut()) order.emplace(n.id(), int(order.size()));
+  return order;
+}
+
 json TreeJson(const v1::SplitSurfaceResponse& r, bool with_visibility) {
   json nodes = json::array();
-  // The cuts in the order they were made (node order), for their colours.
-  int cut_index = 0;
+  const std::map<uint32_t, int> order = CutOrder(r);
   for (const v1::SplitNodeInfo& n : r.nodes()) {
     json cut = nullptr;
     if (n.has_cut()) {
@@ -59,7 +67,7 @@ json TreeJson(const v1::SplitSurfaceResponse& r, bool with_visibility) {
              {"mean_complexity", n.cut().mean_complexity()},
              {"area_ratio", n.cut().area_ratio()},
              {"length", n.cut().length()},
-             {"color", kCutColorNames[cut_index++ % 8]}};
+             {"color", kCutColorNames[order.at(n.id()) % 8]}};
     }
     nodes.push_back({{"id", n.id()},
                      {"parent", n.parent() < 0 ? json(nullptr) : json(n.parent())},
@@ -126,13 +134,6 @@ absl::Status RenderScene(CliContext& c, const std::string& session, const std::v
   return WriteFile(path, rendered->png());
 }
 
-// The colour index of each node's cut: the order the cuts were made in.
-std::map<uint32_t, int> CutOrder(const v1::SplitSurfaceResponse& r) {
-  std::map<uint32_t, int> order;
-  for (const v1::SplitNodeInfo& n : r.nodes())
-    if (n.has_cut()) order.emplace(n.id(), int(order.size()));
-  return order;
-}
 
 absl::Status WriteOutDir(CliContext& c, const SplitOptions& o, const v1::SplitSurfaceResponse& r, const json& tree) {
   namespace fs = std::filesystem;
