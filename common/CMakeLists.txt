@@ -49,9 +49,12 @@ clearflow_common_library(reform PUBLIC_DEPS clearflow::mesh clearflow::math clea
 # its exploded view.
 clearflow_common_library(splitting PUBLIC_DEPS clearflow::mesh clearflow::status clearflow::view
                          PRIVATE_DEPS clearflow::visibility OpenMP::OpenMP_CXX)
-# Expressive seeding (Paper E): the exact symmetric Hausdorff matrix between streamlines.
+# Expressive seeding (Paper E): the seeding plane, the exact symmetric Hausdorff matrix between
+# streamlines, classical MDS, the similarity tensor field, tensor lines, the Edmunds et al.
+# baselines and the figures that compare them (the visibility and splitting libraries' ray scenes).
 clearflow_common_library(seeding PUBLIC_DEPS clearflow::mesh clearflow::math clearflow::status
-                         PRIVATE_DEPS OpenMP::OpenMP_CXX)
+                         clearflow::integrate clearflow::surface clearflow::view
+                         PRIVATE_DEPS clearflow::visibility clearflow::splitting OpenMP::OpenMP_CXX)
 # No FMA contraction: the fast and brute-force Hausdorff paths must round each distance alike.
 target_compile_options(clearflow_seeding PRIVATE -ffp-contract=off)
 
