@@ -63,3 +63,8 @@ target_include_directories(split_bench PRIVATE ${PROJECT_SOURCE_DIR})
 # Symmetric Hausdorff matrix (Paper E's streamline dissimilarity): 1024 x 500-point polylines, the
 # exact early break on 1 and 2 threads against the brute force on 2, then 2000 x 500 (fast only).
 clearflow_add_bench(hausdorff_bench SOURCES hausdorff_bench.cc LIBS clearflow::seeding OpenMP::OpenMP_CXX)
+
+# Expressive seeding (Paper E) end to end on box/box.vtk (the issue's ~2,000 streamlines of ~500
+# points, 5 surfaces), per stage and per method, and the resampled matrix's error against the exact.
+clearflow_add_bench(seeding_bench SOURCES seeding_bench.cc LIBS clearflow::seeding clearflow::io OpenMP::OpenMP_CXX)
+target_compile_definitions(seeding_bench PRIVATE CLEARFLOW_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")

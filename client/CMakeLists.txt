@@ -28,7 +28,7 @@ add_executable(clearflow cpp/main.cc cpp/cli/cli_context.cc cpp/cli/dataset_verb
                cpp/cli/interactive_verbs.cc cpp/cli/family_verbs.cc
                cpp/cli/operation_verbs.cc cpp/cli/visibility_verbs.cc
                cpp/cli/api_names.cc cpp/cli/glyph_verbs.cc
-               cpp/cli/reform_verbs.cc cpp/cli/split_verbs.cc)
+               cpp/cli/reform_verbs.cc cpp/cli/split_verbs.cc cpp/cli/seeding_verbs.cc)
 target_link_libraries(clearflow PRIVATE clearflow::client clearflow::cli_parsers clearflow::live_view CLI11::CLI11 nlohmann_json::nlohmann_json
                       absl::strings
                       clearflow::warnings)

@@ -202,6 +202,32 @@ print(f"  visible area {b['visible_area_fraction']:.3f} -> {a['visible_area_frac
       f" complexity {b['depth_complexity_mean']:.2f} -> {a['depth_complexity_mean']:.2f} (26 views)")
 PY
 } >>"$summary"
+# Expressive seeding (Paper E, the thesis' Figs. 4.11-4.12 and 5.10): three stream surfaces around
+# one point of the ABC flow, seeded by tensor lines of the streamline-similarity tensor on a plane
+# at the point (similarity) and by the two Edmunds et al. baselines on the same inputs. Per method:
+# seeding_METHOD/view.png (the surfaces), plane.png (the plane coloured by the similarity
+# tensor's minimum eigenvalue, its eigenvector lines, the method's seeding curves), every surface,
+# seeding curve and the plane as .vtp, and the figures table in the summary.
+for method in similarity edmunds2011 edmunds2012; do
+  cf --json seed-surfaces builtin/abc --point 3.4,1.6,3.0 --count 3 --width 1.2 --length 6 \
+     --method "$method" --out-dir "$out/seeding_$method" >"$out/seeding_$method.json"
+done
+{
+  echo
+  echo "Expressive seeding around (3.4, 1.6, 3.0) of builtin/abc, 3 surfaces (seeding_*.json, seeding_*/):"
+  /usr/bin/python3 - "$out" <<'PY'
+import json, sys
+print(f"  {'method':<12} {'depth cx':>8} {'visible':>8} {'occluded':>8} {'self-x':>7} {'mutual-x':>8}"
+      f" {'redundancy':>10} {'seconds':>8}")
+for m in ("similarity", "edmunds2011", "edmunds2012"):
+    r = json.load(open(f"{sys.argv[1]}/seeding_{m}.json"))
+    f = r["figures"]
+    print(f"  {m:<12} {f['depth_complexity_mean']:8.3f} {f['visible_area_fraction']:8.3f}"
+          f" {f['occluded_fraction']:8.3f} {f['self_intersections']:7d} {f['mutual_intersections']:8d}"
+          f" {f['redundancy']:10.4f} {r['seconds']:8.2f}")
+print("  (redundancy: mean Hausdorff distance between the surfaces' streamlines; larger = less redundant)")
+PY
+} >>"$summary"
 cf session-delete "$session"
 
 kill -TERM "$server_pid"; wait "$server_pid" 2>/dev/null || true

@@ -6,7 +6,7 @@ set(clearflow_proto_names clearflow/v1/clearflow_service.proto clearflow/v1/comm
     clearflow/v1/datasets.proto clearflow/v1/families.proto clearflow/v1/integral.proto
     clearflow/v1/operations.proto clearflow/v1/render.proto clearflow/v1/sessions.proto
     clearflow/v1/visibility.proto clearflow/v1/glyphs.proto clearflow/v1/reform.proto
-    clearflow/v1/split.proto
+    clearflow/v1/split.proto clearflow/v1/seeding.proto
     google/rpc/status.proto google/rpc/error_details.proto
     CACHE INTERNAL "the .proto files under proto/, relative to it")
 set(clearflow_protos)

@@ -42,12 +42,13 @@ add_library(clearflow_server_core STATIC
   service/glyph_handler.cc
   service/reform_handler.cc
   service/split_handler.cc
+  service/seeding_handler.cc
   session/session_store.cc
   service/worker_pool.cc)
 add_library(clearflow::server_core ALIAS clearflow_server_core)
 target_include_directories(clearflow_server_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(clearflow_server_core PUBLIC clearflow::field clearflow::io clearflow::derived
-                      clearflow::analytic clearflow::integrate clearflow::surface clearflow::visibility clearflow::glyphs clearflow::reform clearflow::splitting clearflow::render clearflow::proto
+                      clearflow::analytic clearflow::integrate clearflow::surface clearflow::visibility clearflow::glyphs clearflow::reform clearflow::splitting clearflow::seeding clearflow::render clearflow::proto
                       clearflow::request_checks
                       nlohmann_json::nlohmann_json Boost::headers Threads::Threads
                       PRIVATE clearflow::warnings)

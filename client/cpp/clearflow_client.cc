@@ -310,6 +310,12 @@ absl::StatusOr<v1::SplitSurfaceResponse> ClearFlowClient::SplitSurface(
       &v1::ClearFlowService::Stub::SplitSurface, request);
 }
 
+absl::StatusOr<v1::SeedSurfacesResponse> ClearFlowClient::SeedSurfaces(
+    const v1::SeedSurfacesRequest& request) {
+  return Unary<v1::SeedSurfacesRequest, v1::SeedSurfacesResponse>(
+      &v1::ClearFlowService::Stub::SeedSurfaces, request);
+}
+
 absl::StatusOr<v1::ReformFamilyResponse> ClearFlowClient::ReformFamily(
     const v1::ReformFamilyRequest& request) {
   return Unary<v1::ReformFamilyRequest, v1::ReformFamilyResponse>(

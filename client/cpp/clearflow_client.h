@@ -103,6 +103,8 @@ class ClearFlowClient {
       const v1::ComputeFamilyStatisticsRequest& request);
   // Hierarchical splitting (split.proto).
   absl::StatusOr<v1::SplitSurfaceResponse> SplitSurface(const v1::SplitSurfaceRequest& request);
+  // Expressive seeding of stream surfaces and its baselines (seeding.proto).
+  absl::StatusOr<v1::SeedSurfacesResponse> SeedSurfaces(const v1::SeedSurfacesRequest& request);
   // Opens the interactive stream (the deadline applies to the whole stream).
   std::unique_ptr<InteractStream> Interact();
   // Uploads .vtp bytes into a session as an object.

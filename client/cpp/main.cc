@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   AddGlyphVerbs(app, context, verbs);
   AddReformVerbs(app, context, verbs);
   AddSplitVerbs(app, context, verbs);
+  AddSeedingVerbs(app, context, verbs);
   CLI11_PARSE(app, argc, argv);
   SetJsonErrors(context.json_output);
   for (const Verb& verb : verbs)

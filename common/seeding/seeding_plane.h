@@ -19,6 +19,8 @@ namespace clearflow::seeding {
 
 inline constexpr int kMinLatticeSize = 3;
 inline constexpr int kMaxLatticeSize = 256;  // 65,536 streamlines, a 34 GB Hausdorff matrix
+// The most stream surfaces seeded around one point (seeding curves on one plane).
+inline constexpr int kMaxSeedSurfaces = 64;
 
 struct SeedingPlane {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // the point of interest

@@ -47,11 +47,14 @@ absl::StatusOr<VisibilitySummary> MeasureVisibility(std::span<const mesh::PolyDa
   out.views = views;
   out.width = width;
   out.height = height;
-  double seen = 0;
+  double seen = 0, covered = 0, occluded = 0;
   for (const visibility::ItemFigures& item : mean.items) {
     out.area += item.area;
     seen += item.visible_area;
+    covered += item.covered_pixels;
+    occluded += item.occluded_fraction * item.covered_pixels;
   }
+  out.occluded_fraction = covered > 0 ? occluded / covered : 0.0;
   out.visible_area_fraction = out.area > 0 ? seen / out.area : 0.0;
   out.depth_complexity_mean = mean.depth_complexity_mean;
   out.depth_complexity_max = mean.depth_complexity_max;

@@ -23,6 +23,10 @@ struct VisibilitySummary {
   double depth_complexity_mean = 0;  // crossings per covered pixel
   double depth_complexity_max = 0;   // mean over the views of each view's maximum
   double coverage = 0;               // covered pixels / pixels
+  // Of the pixels where a surface is crossed, those where another surface lies in front of it:
+  // every surface's occluded_fraction (view_figures.h) pooled by its covered pixels, so one
+  // surface alone scores 0 (its self-occlusion is what depth_complexity measures).
+  double occluded_fraction = 0;
 };
 
 // InvalidArgument for no surfaces, views outside [1, 1000] or a size outside [8, 4096].

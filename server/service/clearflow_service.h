@@ -4,9 +4,12 @@
 
 #include <chrono>
 #include <functional>
+#include <list>
 #include <memory>
+#include <mutex>
 
 #include "clearflow/v1/clearflow_service.grpc.pb.h"
+#include "common/seeding/seed_surfaces.h"
 #include "common/status/operation_control.h"
 #include "server/dataset/dataset_registry.h"
 #include "server/render/render_thread.h"
@@ -20,6 +23,19 @@
 namespace clearflow::server {
 
 // Interact is served through the callback API (see interact_handler.cc), all else is sync.
+// The seeding caches of live seed_surfaces objects, by live id ("{stream}:{object id}"), the
+// kCapacity most recently used (an entry holds the resampled streamlines and the tensor field:
+// ~10 MB for 2,000 streamlines; a stream that ended leaves its entry until it falls out).
+class LiveSeedingCaches {
+ public:
+  static constexpr size_t kCapacity = 8;
+  std::shared_ptr<seeding::SeedingCache> Get(const std::string& live_id);
+
+ private:
+  std::mutex mu_;
+  std::list<std::pair<std::string, std::shared_ptr<seeding::SeedingCache>>> entries_;
+};
+
 class ClearFlowServiceImpl final
     : public v1::ClearFlowService::WithCallbackMethod_Interact<v1::ClearFlowService::Service> {
  public:
@@ -107,6 +123,9 @@ class ClearFlowServiceImpl final
   // split_handler.cc: hierarchical splitting of a session surface (common/splitting).
   grpc::Status SplitSurface(grpc::ServerContext* context, const v1::SplitSurfaceRequest* request,
                             v1::SplitSurfaceResponse* response) override;
+  // seeding_handler.cc: expressive seeding of stream surfaces and its baselines (common/seeding).
+  grpc::Status SeedSurfaces(grpc::ServerContext* context, const v1::SeedSurfacesRequest* request,
+                            v1::SeedSurfacesResponse* response) override;
   // operation_handlers.cc. Served on gRPC's threads, not the pool: a watcher must not wait
   // behind the job it watches.
   grpc::Status WatchOperation(grpc::ServerContext* context,
@@ -175,6 +194,19 @@ class ClearFlowServiceImpl final
                                 v1::ComputeVisibilityResponse& response, Call* call = nullptr);
   // SplitSurface's work, also run by Interact for a live split (call may be null).
   absl::Status HandleSplit(const v1::SplitSurfaceRequest& request, v1::SplitSurfaceResponse& response, Call* call);
+  // SeedSurfaces' work, also run by Interact for live seeding (call may be null; `cache` keeps
+  // the streamlines, matrix, MDS and tensor of the last run for a re-run that changes only the
+  // count or the method, and may be null).
+  absl::Status HandleSeedSurfaces(const v1::SeedSurfacesRequest& request, v1::SeedSurfacesResponse& response,
+                                  Call* call, seeding::SeedingCache* cache = nullptr);
+  // The request translated (into *params) and run on its dataset's field.
+  absl::StatusOr<seeding::SeedSurfacesResult> RunSeeding(const v1::SeedSurfacesRequest& request, Call* call,
+                                                         seeding::SeedingCache* cache,
+                                                         seeding::SeedSurfacesParams* params);
+  // A live seed_surfaces object: the surfaces (or the plane) and the seeding curves as one object
+  // of `session` (point array "surface"), reusing the live object's cache (live_seeding_).
+  absl::StatusOr<std::string> LiveSeeding(const v1::LiveObject& object, const std::string& session, Call* call,
+                                          const std::string& live_id);
   absl::Status HandleGlyphs(const v1::ComputeGlyphsRequest& request, v1::ComputeGlyphsResponse& response,
                             Call* call = nullptr);
   // family_handlers.cc; `control` may be null.
@@ -209,6 +241,7 @@ class ClearFlowServiceImpl final
   std::string renderer_error_;
   size_t max_streams_ = 64;
   GlyphClutterCache glyph_clutter_;  // glyph_handler.cc
+  LiveSeedingCaches live_seeding_;   // seeding_handler.cc
   // Last, so that it goes first: the streams use everything above (interact_handler.cc).
   StreamOwner streams_;
 };

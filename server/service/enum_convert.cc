@@ -47,6 +47,8 @@ v1::ObjectKind ObjectKindFromName(std::string_view kind) {
       {"statistics", v1::OBJECT_KIND_STATISTICS},
       {"split_piece", v1::OBJECT_KIND_SPLIT_PIECE},
       {"cut_curve", v1::OBJECT_KIND_CUT_CURVE},
+      {"seed_curve", v1::OBJECT_KIND_SEED_CURVE},
+      {"seeding_plane", v1::OBJECT_KIND_SEEDING_PLANE},
   };
   return Lookup(kKinds, kind, v1::OBJECT_KIND_UNSPECIFIED);
 }

@@ -207,8 +207,7 @@ absl::Status ClearFlowServiceImpl::HandlePathSurface(const v1::ComputePathSurfac
   // seed_points 0: as many particles as make the seed spacing the front spacing (the speeds
   // at the release time).
   ASSIGN_OR_RETURN(const int seed_points,
-                   FitSeedLineToFronts(request.seed_points(), request.seed_start(),
-                                       request.seed_end(), source, &line, &params));
+                   FitSeedLineToFronts(request.seed_points(), source, &line, &params));
   ASSIGN_OR_RETURN(TimedAttributes attributes,
                    ResolveTimedAttributes(request.attributes(), registry_, request.dataset(),
                                           *series, forward ? params.seed_time : range.start,

@@ -105,8 +105,9 @@ absl::Status ClearFlowServiceImpl::HandleStreamSurface(
     const v1::ComputeStreamSurfaceRequest& request, v1::ComputeStreamSurfaceResponse& response,
     Call* call) {
   const auto start = Clock::now();
-  ASSIGN_OR_RETURN(SeedLine line, SeedLineFromProto(request.seed_start(), request.seed_end(),
-                                                    request.seed_points()));
+  ASSIGN_OR_RETURN(SeedLine line,
+                   SeedCurveFromProto(request.seed_curve(), request.has_seed_start() ? &request.seed_start() : nullptr,
+                                      request.has_seed_end() ? &request.seed_end() : nullptr, request.seed_points()));
   ASSIGN_OR_RETURN(surface::StreamSurfaceParams params,
                    FrontParams(request.params(), FrontExtentOf(request), line.curve));
   if (!request.session().empty()) RETURN_IF_ERROR(sessions_.Get(request.session()).status());
@@ -119,8 +120,7 @@ absl::Status ClearFlowServiceImpl::HandleStreamSurface(
   params.seed_time = fields->snapshot()->time;
   // seed_points 0: as many particles as make the seed spacing the front spacing.
   ASSIGN_OR_RETURN(const int seed_points,
-                   FitSeedLineToFronts(request.seed_points(), request.seed_start(),
-                                       request.seed_end(), source, &line, &params));
+                   FitSeedLineToFronts(request.seed_points(), source, &line, &params));
   RETURN_IF_ERROR(Stage(call, "derive", 0.05, 0.1));
   std::vector<std::shared_ptr<const field::PointArray>> keep;
   std::vector<integrate::AttributeSpec> specs;

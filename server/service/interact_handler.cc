@@ -89,6 +89,7 @@ std::string RecipeField(const v1::LiveObject& object) {
     case v1::LiveObject::kPathSurface: return "path_surface";
     case v1::LiveObject::kGlyphs: return "glyphs";
     case v1::LiveObject::kSplit: return "split";
+    case v1::LiveObject::kSeedSurfaces: return "seed_surfaces";
     default: return "recipe";
   }
 }
@@ -476,6 +477,8 @@ CallLabels LiveLabels(const v1::LiveObject& object, const std::string& session) 
       return {"InteractLiveGlyphs", session, object.glyphs().dataset()};
     case v1::LiveObject::kSplit:
       return {"InteractLiveSplit", session, ""};
+    case v1::LiveObject::kSeedSurfaces:
+      return {"InteractLiveSeedSurfaces", session, object.seed_surfaces().dataset()};
     case v1::LiveObject::RECIPE_NOT_SET: break;
   }
   return {"InteractLive", session, ""};
@@ -489,8 +492,8 @@ grpc::ServerBidiReactor<v1::InteractRequest, v1::Frame>* ClearFlowServiceImpl::I
   if (id.ok()) context->AddInitialMetadata(kRequestIdKey, *id);
   // Live objects are computed by the same handlers as the unary calls (same validation and
   // messages), stored in the stream's session without sending geometry back.
-  auto compute_here = [this](const v1::LiveObject& object, const std::string& session,
-                             Call& call) -> absl::StatusOr<std::string> {
+  auto compute_here = [this](const v1::LiveObject& object, const std::string& session, Call& call,
+                             const std::string& live_id) -> absl::StatusOr<std::string> {
     switch (object.recipe_case()) {
       case v1::LiveObject::kStreamlines: {
         v1::ComputeStreamlinesRequest request = object.streamlines();
@@ -552,10 +555,12 @@ grpc::ServerBidiReactor<v1::InteractRequest, v1::Frame>* ClearFlowServiceImpl::I
                                                                  object.split_node()));
         return response.nodes(int(object.split_node())).object();
       }
+      case v1::LiveObject::kSeedSurfaces:
+        return LiveSeeding(object, session, &call, live_id);
       case v1::LiveObject::RECIPE_NOT_SET: break;
     }
     return absl::InvalidArgumentError(
-        "recipe is required: streamlines, stream_surface, pathlines, path_surface, glyphs or split");
+        "recipe is required: streamlines, stream_surface, pathlines, path_surface, glyphs, split or seed_surfaces");
   };
   // ... as a request of its own, on the worker pool on the session's strand (RunRequest): a
   // live recomputation waits for the unary calls of its session that came before it (and they
@@ -570,7 +575,7 @@ grpc::ServerBidiReactor<v1::InteractRequest, v1::Frame>* ClearFlowServiceImpl::I
     RETURN_IF_ERROR(RunRequest(*context, LiveLabels(object, session), live_id,
                                std::move(cancelled), nullptr,
                                [&](Call& call) -> absl::Status {
-                                 ASSIGN_OR_RETURN(name, compute_here(object, session, call));
+                                 ASSIGN_OR_RETURN(name, compute_here(object, session, call, live_id));
                                  return absl::OkStatus();
                                },
                                Clock::now()));

@@ -211,27 +211,56 @@ absl::Status CheckOutputsAfter(const std::vector<double>& outputs, double first,
   return absl::OkStatus();
 }
 
-absl::StatusOr<SeedLine> SeedLineFromProto(const v1::Vec3& start, const v1::Vec3& end,
-                                           uint32_t seed_points) {
-  absl::StatusOr<math::Vec3> a = FromProto(start, "seed_start");
-  if (!a.ok()) return a.status();
-  absl::StatusOr<math::Vec3> b = FromProto(end, "seed_end");
-  if (!b.ok()) return b.status();
+namespace {
+
+absl::StatusOr<SeedLine> SampledSeedLine(std::vector<math::Vec3> polyline, uint32_t seed_points) {
   const int n = seed_points == 0 ? kDefaultSeedPoints
                                  : int(std::min<uint32_t>(seed_points, 1u << 30));
   if (n < 2 || n > surface::kMaxSeedSamples)
     return status::InvalidField(
         "seed_points",
         absl::StrCat("must be in [2, ", surface::kMaxSeedSamples, "], got ", seed_points));
-  if ((*b - *a).norm() == 0.0)
-    return status::InvalidField("seed_end", "must differ from seed_start (a zero-length line)",
-                                "seed_start and seed_end must differ (a zero-length line)");
-  absl::StatusOr<surface::SeedingCurve> curve = surface::SeedingCurve::FromPolyline({*a, *b}, n);
+  absl::StatusOr<surface::SeedingCurve> curve = surface::SeedingCurve::FromPolyline(polyline, n);
   if (!curve.ok()) return curve.status();
-  SeedLine line{*curve, {}};
+  SeedLine line{*curve, {}, std::move(polyline)};
   line.points.reserve(size_t(n));
   for (int i = 0; i < n; ++i) line.points.push_back(line.curve.At(double(i) / double(n - 1)));
   return line;
+}
+
+}  // namespace
+
+absl::StatusOr<SeedLine> SeedLineFromProto(const v1::Vec3& start, const v1::Vec3& end,
+                                           uint32_t seed_points) {
+  absl::StatusOr<math::Vec3> a = FromProto(start, "seed_start");
+  if (!a.ok()) return a.status();
+  absl::StatusOr<math::Vec3> b = FromProto(end, "seed_end");
+  if (!b.ok()) return b.status();
+  if ((*b - *a).norm() == 0.0)
+    return status::InvalidField("seed_end", "must differ from seed_start (a zero-length line)",
+                                "seed_start and seed_end must differ (a zero-length line)");
+  return SampledSeedLine({*a, *b}, seed_points);
+}
+
+absl::StatusOr<SeedLine> SeedCurveFromProto(const google::protobuf::RepeatedPtrField<v1::Vec3>& curve,
+                                            const v1::Vec3* start, const v1::Vec3* end,
+                                            uint32_t seed_points) {
+  if (curve.empty()) return SeedLineFromProto(start ? *start : v1::Vec3(), end ? *end : v1::Vec3(), seed_points);
+  if (start || end)
+    return status::InvalidField("seed_curve", "and seed_start / seed_end are exclusive: give one seeding curve",
+                                "seed_curve and seed_start / seed_end are exclusive: give one seeding curve");
+  if (curve.size() < 2 || curve.size() > kMaxSeedCurveVertices)
+    return status::InvalidField("seed_curve", absl::StrCat("must have 2 to ", kMaxSeedCurveVertices,
+                                                           " vertices, got ", curve.size()));
+  std::vector<math::Vec3> polyline;
+  double length = 0;
+  for (int i = 0; i < curve.size(); ++i) {
+    ASSIGN_OR_RETURN(math::Vec3 p, FromProto(curve[i], absl::StrCat("seed_curve[", i, "]")));
+    if (!polyline.empty()) length += (p - polyline.back()).norm();
+    polyline.push_back(p);
+  }
+  if (!(length > 0)) return status::InvalidField("seed_curve", "has zero length (all its vertices coincide)");
+  return SampledSeedLine(std::move(polyline), seed_points);
 }
 
 absl::StatusOr<surface::StreamSurfaceParams> FrontParams(const v1::IntegrationParams& proto,
@@ -296,14 +325,12 @@ int SeedPointsForSpacing(double length, double spacing) {
   return int(std::clamp(n, 2.0, double(kMaxAutoSeedPoints)));  // NaN-free: length is finite
 }
 
-absl::StatusOr<int> FitSeedLineToFronts(uint32_t seed_points, const v1::Vec3& start,
-                                        const v1::Vec3& end,
-                                        const integrate::VelocitySource& source, SeedLine* line,
-                                        surface::StreamSurfaceParams* params) {
+absl::StatusOr<int> FitSeedLineToFronts(uint32_t seed_points, const integrate::VelocitySource& source,
+                                        SeedLine* line, surface::StreamSurfaceParams* params) {
   if (seed_points != 0) return line->curve.Samples();
   const double length = line->curve.Length();
   const int n = SeedPointsForSpacing(length, FrontSpacing(*params, line->curve, source));
-  ASSIGN_OR_RETURN(*line, SeedLineFromProto(start, end, uint32_t(n)));
+  ASSIGN_OR_RETURN(*line, SampledSeedLine(line->polyline, uint32_t(n)));
   params->max_edge_length = length / double(n - 1);
   return n;
 }

@@ -54,13 +54,24 @@ absl::Status CheckOutputsAfter(const std::vector<double>& outputs, double first,
 // streak surfaces); stream and path surfaces fit theirs to the fronts (FitSeedLineToFronts).
 inline constexpr int kDefaultSeedPoints = 100;
 
-// A straight seeding line sampled at `seed_points` (0 = kDefaultSeedPoints) particles.
+// A seeding curve sampled at `seed_points` (0 = kDefaultSeedPoints) particles: a straight line
+// (start, end) or a polyline.
 struct SeedLine {
   surface::SeedingCurve curve;
-  std::vector<math::Vec3> points;  // the samples, q = i / (n - 1)
+  std::vector<math::Vec3> points;    // the samples, q = i / (n - 1)
+  std::vector<math::Vec3> polyline;  // the curve's vertices (the two ends of a line)
 };
 absl::StatusOr<SeedLine> SeedLineFromProto(const v1::Vec3& start, const v1::Vec3& end,
                                            uint32_t seed_points);
+// The most vertices a request's seed_curve may have.
+inline constexpr int kMaxSeedCurveVertices = 100'000;
+// A stream surface's seeding curve: the polyline `curve` when it has vertices (then seed_start
+// and seed_end must be unset: InvalidArgument naming seed_curve otherwise), else the line
+// start-end. InvalidArgument naming seed_curve[i] for a non-finite vertex, seed_curve for fewer
+// than 2 vertices, more than kMaxSeedCurveVertices, or zero length.
+absl::StatusOr<SeedLine> SeedCurveFromProto(const google::protobuf::RepeatedPtrField<v1::Vec3>& curve,
+                                            const v1::Vec3* start, const v1::Vec3* end,
+                                            uint32_t seed_points);
 
 // How far a surface's front advances: the request's front_extent oneof.
 struct FrontExtent {
@@ -112,11 +123,9 @@ int SeedPointsForSpacing(double length, double spacing);
 // For a request's seed_points of 0: resamples *line at SeedPointsForSpacing(length,
 // FrontSpacing(...)) particles and sets params->max_edge_length to the new seed spacing (the
 // fronts' target edge). An explicit seed_points leaves both as they are. Returns the count
-// the line has. `start` / `end` are the request's (already validated by SeedLineFromProto).
-absl::StatusOr<int> FitSeedLineToFronts(uint32_t seed_points, const v1::Vec3& start,
-                                        const v1::Vec3& end,
-                                        const integrate::VelocitySource& source, SeedLine* line,
-                                        surface::StreamSurfaceParams* params);
+// the line has.
+absl::StatusOr<int> FitSeedLineToFronts(uint32_t seed_points, const integrate::VelocitySource& source,
+                                        SeedLine* line, surface::StreamSurfaceParams* params);
 
 // The seeding patch of a time-surface request (res 0 = 20), validated.
 absl::StatusOr<surface::SeedingPatch> PatchFromProto(const v1::ComputeTimeSurfacesRequest& r);

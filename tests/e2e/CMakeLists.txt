@@ -4,7 +4,7 @@ clearflow_add_test(clearflow_e2e_tests
   SOURCES server_process.cc cli_e2e_test.cc integral_e2e_test.cc session_e2e_test.cc
           interactive_e2e_test.cc family_e2e_test.cc live_interact_e2e_test.cc live_view_test.cc
           interact_lifetime_e2e_test.cc visibility_e2e_test.cc glyph_e2e_test.cc
-          reform_e2e_test.cc split_e2e_test.cc
+          reform_e2e_test.cc split_e2e_test.cc seeding_e2e_test.cc
   LIBS gRPC::grpc++ nlohmann_json::nlohmann_json clearflow::io clearflow::render clearflow::client
        clearflow::visibility
        clearflow::live_view Boost::headers

@@ -35,6 +35,8 @@ std::string ObjectKindName(v1::ObjectKind kind) {
     case v1::OBJECT_KIND_STATISTICS: return "statistics";
     case v1::OBJECT_KIND_SPLIT_PIECE: return "split_piece";
     case v1::OBJECT_KIND_CUT_CURVE: return "cut_curve";
+    case v1::OBJECT_KIND_SEED_CURVE: return "seed_curve";
+    case v1::OBJECT_KIND_SEEDING_PLANE: return "seeding_plane";
     default: return "unknown";
   }
 }

@@ -92,6 +92,8 @@ void AddGlyphVerbs(CLI::App& app, CliContext& context, std::vector<Verb>& verbs)
 void AddReformVerbs(CLI::App& app, CliContext& context, std::vector<Verb>& verbs);
 // split_verbs.cc: split (hierarchical splitting, Paper C).
 void AddSplitVerbs(CLI::App& app, CliContext& context, std::vector<Verb>& verbs);
+// seeding_verbs.cc: seed-surfaces (expressive seeding, Paper E).
+void AddSeedingVerbs(CLI::App& app, CliContext& context, std::vector<Verb>& verbs);
 int RunDepthComplexityRender(CliContext& context, const std::string& session,
                              const std::vector<std::string>& objects, const v1::Camera& camera,
                              uint32_t width, uint32_t height, const std::string& out);

@@ -143,16 +143,22 @@ int RunStreamlines(CliContext& c, const std::string& dataset, const std::string&
 }
 
 int RunStreamSurface(CliContext& c, const std::string& dataset, const std::string& seed_line,
-                     uint32_t seed_points, double length, const std::string& front,
-                     const IntegrationOptions& o) {
+                     const std::string& seed_curve, uint32_t seed_points, double length,
+                     const std::string& front, const IntegrationOptions& o) {
   if (absl::Status s = CheckOutput(o); !s.ok()) return Fail(s);
   v1::ComputeStreamSurfaceRequest request;
   FillCommonFields(dataset, o, request);
   FillFieldFields(o, request);
-  if (absl::Status s = ParseSeedLine(seed_line, "--seed-line", request.mutable_seed_start(),
-                                     request.mutable_seed_end());
-      !s.ok())
+  if (seed_line.empty() == seed_curve.empty())
+    return Fail(absl::InvalidArgumentError("give one of --seed-line and --seed-curve"));
+  if (!seed_curve.empty()) {
+    // The curve's vertices in order, one x,y,z a line (the seeds CSV format).
+    if (absl::Status s = ReadSeedsCsv(seed_curve, request.mutable_seed_curve()); !s.ok()) return Fail(s);
+  } else if (absl::Status s = ParseSeedLine(seed_line, "--seed-line", request.mutable_seed_start(),
+                                            request.mutable_seed_end());
+             !s.ok()) {
     return Fail(s);
+  }
   request.set_seed_points(seed_points);
   SetFrontExtent(front, length, request);
   auto r = c.Client().ComputeStreamSurface(request);
@@ -182,14 +188,18 @@ void AddIntegralVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs) {
   {
     auto options = std::make_shared<IntegrationOptions>();
     auto seed_line = std::make_shared<std::string>();
+    auto seed_curve = std::make_shared<std::string>();
     auto seed_points = std::make_shared<uint32_t>(0);
     auto length = std::make_shared<double>(0.0);
     auto front = std::make_shared<std::string>("length");
     auto* command = app.add_subcommand(
         "stream-surface",
-        "stream surface from a seeding line by an adaptive advancing front (.vtp with q, time)");
+        "stream surface from a seeding line or curve by an adaptive advancing front (.vtp with q, time)");
     command->add_option("dataset", *dataset, "dataset name")->required();
-    command->add_option("--seed-line", *seed_line, "x0,y0,z0:x1,y1,z1")->required();
+    command->add_option("--seed-line", *seed_line, "x0,y0,z0:x1,y1,z1: a straight seeding line");
+    command->add_option("--seed-curve", *seed_curve,
+                        "FILE.csv: a curved seeding curve, its vertices in order, one x,y,z a line "
+                        "(instead of --seed-line)");
     command->add_option("--seed-points", *seed_points,
                         "particles on the seeding line (the initial front); default 0 = as "
                         "many as make their spacing the fronts' spacing (--step along the "
@@ -208,8 +218,8 @@ void AddIntegralVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs) {
     AddDirectionOption(command, *options);
     AddFieldOptions(command, *options);
     AddJsonFlag(command, c);
-    verbs.push_back({command, [&c, dataset, seed_line, seed_points, length, front, options] {
-                       return RunStreamSurface(c, *dataset, *seed_line, *seed_points, *length,
+    verbs.push_back({command, [&c, dataset, seed_line, seed_curve, seed_points, length, front, options] {
+                       return RunStreamSurface(c, *dataset, *seed_line, *seed_curve, *seed_points, *length,
                                                *front, *options);
                      }});
   }

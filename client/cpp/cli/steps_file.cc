@@ -28,6 +28,12 @@ struct LiveSpec {
   double explode = 1;
   bool exploded = false;
   std::string cuts = "both";
+  // kind=seed-surfaces: the point of interest, width, method (count, length, dataset and
+  // time-step as above) and show=plane.
+  v1::Vec3 point;
+  double width = 0;
+  std::string method = "similarity";
+  bool plane = false;
 };
 
 struct ScriptState {
@@ -50,6 +56,20 @@ v1::LiveObject ToLiveObject(const LiveSpec& l, bool ribbons) {
                                         : (l.cuts == "timelines" ? v1::SPLIT_CUTS_TIMELINES : v1::SPLIT_CUTS_BOTH));
     o.set_split_node(l.node);
     o.set_split_exploded(l.exploded);
+    return o;
+  }
+  if (l.kind == "seed-surfaces") {
+    v1::SeedSurfacesRequest* r = o.mutable_seed_surfaces();
+    r->set_dataset(l.dataset);
+    r->set_time_step(l.time_step);
+    *r->mutable_point() = l.point;
+    r->set_count(l.count);
+    r->set_width(l.width);
+    r->set_length(l.length);
+    r->set_method(l.method == "edmunds2011"   ? v1::SEEDING_METHOD_EDMUNDS2011
+                  : l.method == "edmunds2012" ? v1::SEEDING_METHOD_EDMUNDS2012
+                                              : v1::SEEDING_METHOD_SIMILARITY);
+    o.set_seeding_plane(l.plane);
     return o;
   }
   if (l.kind == "glyphs") {
@@ -139,9 +159,10 @@ absl::Status ApplyChange(absl::string_view key, absl::string_view value, ScriptS
   LiveSpec& l = st.live;
   if (k == "kind") {
     if (v != "streamlines" && v != "stream-surface" && v != "pathlines" && v != "path-surface" &&
-        v != "glyphs" && v != "split")
-      return absl::InvalidArgumentError(absl::StrCat(
-          "kind='", v, "': expected streamlines, stream-surface, pathlines, path-surface, glyphs or split"));
+        v != "glyphs" && v != "split" && v != "seed-surfaces")
+      return absl::InvalidArgumentError(absl::StrCat("kind='", v,
+                                                     "': expected streamlines, stream-surface, pathlines, "
+                                                     "path-surface, glyphs, split or seed-surfaces"));
     st.has_live = true;
     l.kind = v;
     return absl::OkStatus();
@@ -175,8 +196,23 @@ absl::Status ApplyChange(absl::string_view key, absl::string_view value, ScriptS
   if (k == "node") return l.exploded = false, count(&l.node);
   if (k == "explode") return number(&l.explode);
   if (k == "show") {
-    if (v != "exploded") return absl::InvalidArgumentError(absl::StrCat("show='", v, "': expected exploded"));
+    if (v == "plane") return l.plane = true, absl::OkStatus();
+    if (v == "surfaces") return l.plane = false, absl::OkStatus();
+    if (v != "exploded")
+      return absl::InvalidArgumentError(absl::StrCat("show='", v, "': expected exploded, plane or surfaces"));
     return l.exploded = true, absl::OkStatus();
+  }
+  if (k == "point") {
+    auto p = ParsePoint(value, k);
+    if (!p.ok()) return p.status();
+    return l.point = *p, absl::OkStatus();
+  }
+  if (k == "width") return number(&l.width);
+  if (k == "method") {
+    if (v != "similarity" && v != "edmunds2011" && v != "edmunds2012")
+      return absl::InvalidArgumentError(
+          absl::StrCat("method='", v, "': expected similarity, edmunds2011 or edmunds2012"));
+    return l.method = v, absl::OkStatus();
   }
   if (k == "cuts") {
     if (v != "streamlines" && v != "timelines" && v != "both")
@@ -193,7 +229,7 @@ absl::Status ApplyChange(absl::string_view key, absl::string_view value, ScriptS
       "unknown key '", k, "' (camera: azimuth elevation zoom; style: color-by color-map "
       "opacity; live object: kind dataset rake count seed seed-line seed-points length "
       "time-step seed-time step max-steps; glyphs: preset threshold stride; split: object levels "
-      "cuts explode node show=exploded)"));
+      "cuts explode node show=exploded; seed-surfaces: point count width length method show=plane|surfaces)"));
 }
 
 // The items of the scene: the --item ones, then the live object's, styled as the script says.

@@ -11,7 +11,7 @@ import grpc
 from clearflow import glyphs as glyph_args
 from clearflow import interact, names, params, progress
 from clearflow import render as render_args
-from clearflow.errors import ClearFlowError, from_rpc_error
+from clearflow.errors import ClearFlowError, from_rpc_error, invalid_argument
 from clearflow.families import FamilyCalls
 from clearflow.results import (Pick, RenderResult, StreamlinesResult, StreamSurfaceResult,
                                write)
@@ -274,10 +274,13 @@ class Client(FamilyCalls):
                        seed_points: int = 0, step: float = 0.0, integrator: str = "rk4",
                        direction: str = "forward", front: str = "arc_length",
                        attributes: Sequence[str] = (), session=None, *, time_step: int = 0,
-                       keep_geometry: bool = True) -> StreamSurfaceResult:
-        """ComputeStreamSurface: the surface swept by a straight seeding line.
+                       keep_geometry: bool = True, seed_curve=None) -> StreamSurfaceResult:
+        """ComputeStreamSurface: the surface swept by a seeding line or curve.
 
-        seed_start, seed_end: (x, y, z) ends of the seeding line (world units).
+        seed_start, seed_end: (x, y, z) ends of the seeding line (world units); None with
+            seed_curve.
+        seed_curve: a curved seeding curve instead: its (x, y, z) vertices in order (2 to
+            100,000), particles spread over it by arc length.
         length: how far the front advances: arc length (front="arc_length", equal arc
             length fronts after Garth et al. 2004) or integration time (front="time",
             every front a time line). Required, > 0.
@@ -289,10 +292,15 @@ class Client(FamilyCalls):
         direction: "forward" or "backward".
         Other arguments as streamlines().
         """
+        if seed_curve is not None:
+            if seed_start is not None or seed_end is not None:
+                raise invalid_argument("give seed_curve or seed_start / seed_end, not both")
+            line = dict(seed_curve=[params.vec3(p, f"seed_curve[{i}]") for i, p in enumerate(seed_curve)])
+        else:
+            line = dict(seed_start=params.vec3(seed_start, "seed_start"),
+                        seed_end=params.vec3(seed_end, "seed_end"))
         request = pb.ComputeStreamSurfaceRequest(
-            dataset=dataset, time_step=time_step,
-            seed_start=params.vec3(seed_start, "seed_start"),
-            seed_end=params.vec3(seed_end, "seed_end"), seed_points=seed_points,
+            dataset=dataset, time_step=time_step, **line, seed_points=seed_points,
             **params.front_extent(front, length),
             params=params.integration(step=step, integrator=integrator, direction=direction),
             attributes=list(attributes), session=params.session_name(session),

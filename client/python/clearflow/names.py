@@ -33,6 +33,8 @@ _KINDS = {
     pb.OBJECT_KIND_STATISTICS: "statistics",
     pb.OBJECT_KIND_SPLIT_PIECE: "split_piece",
     pb.OBJECT_KIND_CUT_CURVE: "cut_curve",
+    pb.OBJECT_KIND_SEED_CURVE: "seed_curve",
+    pb.OBJECT_KIND_SEEDING_PLANE: "seeding_plane",
 }
 _FORMATS = {
     pb.DATASET_FORMAT_BUILTIN: "builtin",

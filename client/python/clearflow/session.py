@@ -6,7 +6,7 @@
 """
 from typing import List, Optional
 
-from clearflow import names, params, reform, results, split, visibility
+from clearflow import names, params, reform, results, seeding, split, visibility
 from clearflow.results import ObjectInfo, SessionInfo
 from clearflow.v1 import clearflow_service_pb2 as pb
 
@@ -76,7 +76,7 @@ class Session:
         """Client.streamlines with session=self; the result's .object names the stored curves."""
         return self._client.streamlines(dataset, seeds, session=self, **kwargs)
 
-    def stream_surface(self, dataset: str, seed_start, seed_end, length: float, **kwargs):
+    def stream_surface(self, dataset: str, seed_start=None, seed_end=None, length: float = 0.0, **kwargs):
         """Client.stream_surface with session=self."""
         return self._client.stream_surface(dataset, seed_start, seed_end, length, session=self,
                                            **kwargs)
@@ -145,6 +145,26 @@ class Session:
         return split.split_result(self._client._call("SplitSurface", split.split_request(
             obj, levels, cuts, pivot, min_complexity, explode, candidates, views, visibility,
             keep_geometry)), visibility)
+
+    def seed_surfaces(self, dataset: str, point, count: int = 3, width: float = 0.1,
+                      length: float = 1.0, method: str = "similarity", grid: int = 0,
+                      time_step: int = 0, dimensions: int = 0, matrix_points: int = 0,
+                      plane_scale: float = 0.0, streamline_step: float = 0.0,
+                      tensor_step: float = 0.0, surface_step: float = 0.0, views: int = 0,
+                      figures: bool = True, keep_geometry: bool = False) -> "seeding.SeedingResult":
+        """SeedSurfaces: `count` stream surfaces of `width` and `length` around `point`
+        (thesis Paper E). method "similarity": a seeding plane at the point (normal along the
+        velocity), K x K dense streamlines (grid K, 0 = automatic), their exact Hausdorff
+        matrix, MDS into `dimensions` (0 = 5), the similarity tensor J^T J on the plane and
+        tensor lines as seeding curves; "edmunds2011" / "edmunds2012": the baselines (iso-lines
+        of u.n on the plane / curves of the curvature vector field). The surfaces (one
+        family), their seeding curves ("{surface}/seed_curve") and the plane become objects
+        of this session. Returns a SeedingResult (the keys of `clearflow --json
+        seed-surfaces`: surfaces, plane, streamlines, stages, figures, seconds)."""
+        return seeding.seeding_result(self._client._call("SeedSurfaces", seeding.seeding_request(
+            self, dataset, point, count, width, length, method, grid, time_step, dimensions,
+            matrix_points, plane_scale, streamline_step, tensor_step, surface_step, views,
+            figures, keep_geometry)))
 
     def reform_family(self, objects, iterations: int = 0, tolerance: float = 0.0,
                       spacing: Optional[float] = None, spacing_per_time: Optional[float] = None,
