@@ -57,6 +57,14 @@ clearflow_common_library(seeding PUBLIC_DEPS clearflow::mesh clearflow::math cle
                          PRIVATE_DEPS clearflow::visibility clearflow::splitting OpenMP::OpenMP_CXX)
 # No FMA contraction: the fast and brute-force Hausdorff paths must round each distance alike.
 target_compile_options(clearflow_seeding PRIVATE -ffp-contract=off)
+# Spectra (header-only, Debian libspectra-dev): the partial symmetric eigensolver of classical MDS,
+# which needs only the k largest eigenpairs of the n x n double-centred matrix.
+find_path(CLEARFLOW_SPECTRA_INCLUDE_DIR Spectra/SymEigsSolver.h)
+if(NOT CLEARFLOW_SPECTRA_INCLUDE_DIR)
+  message(FATAL_ERROR "Spectra/SymEigsSolver.h not found: install the Debian package libspectra-dev "
+                      "(deploy/setup.sh lists it) or set CLEARFLOW_SPECTRA_INCLUDE_DIR")
+endif()
+target_include_directories(clearflow_seeding SYSTEM PRIVATE ${CLEARFLOW_SPECTRA_INCLUDE_DIR})
 
 # Everything in common/, for the server and tools.
 add_library(clearflow_common INTERFACE)

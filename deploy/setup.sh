@@ -28,7 +28,7 @@ done
 packages=(
   build-essential cmake ninja-build pkg-config
   libgrpc++-dev libgrpc-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
-  libeigen3-dev libboost-dev libgtest-dev libgmock-dev googletest libbenchmark-dev
+  libeigen3-dev libspectra-dev libboost-dev libgtest-dev libgmock-dev googletest libbenchmark-dev
   libpng-dev zlib1g-dev
   libegl-dev libgl-dev libgles-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri libgbm1
   libcli11-dev nlohmann-json3-dev
