@@ -63,3 +63,9 @@ target_include_directories(split_bench PRIVATE ${PROJECT_SOURCE_DIR})
 # Symmetric Hausdorff matrix (Paper E's streamline dissimilarity): 1024 x 500-point polylines, the
 # exact early break on 1 and 2 threads against the brute force on 2, then 2000 x 500 (fast only).
 clearflow_add_bench(hausdorff_bench SOURCES hausdorff_bench.cc LIBS clearflow::seeding OpenMP::OpenMP_CXX)
+
+# Classical MDS (Paper E's streamline embedding): n = 2000 into k = 5 on 1 and 2 threads, for the
+# anchor's swiss-roll geodesic matrix kind, random R^10 points and ABC-flow Hausdorff matrices
+# (--spectrum: the share of B's positive spectrum each k keeps). Compare with RESULTS.md's eigsh.
+clearflow_add_bench(mds_bench SOURCES mds_bench.cc
+                    LIBS clearflow::seeding clearflow::analytic OpenMP::OpenMP_CXX)
