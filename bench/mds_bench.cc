@@ -143,7 +143,8 @@ void Run(const char* name, const Eigen::MatrixXd& d, int k, int repeat, bool spe
       last = *std::move(mds);
     }
     std::printf("  %d thread%s: median %.4f s (min %.4f, max %.4f, %d runs)\n", threads,
-                threads > 1 ? "s" : " ", Median(times), *std::min_element(times.begin(), times.end()),
+                threads > 1 ? "s" : " ", Median(times),
+                *std::min_element(times.begin(), times.end()),
                 *std::max_element(times.begin(), times.end()), repeat);
   }
   std::printf("  dimensions %d, eigenvalues", last.dimensions);
@@ -174,10 +175,14 @@ int main(int argc, char** argv) {
   int n = 2000, k = 5, repeat = 7;
   bool spectrum = false;
   for (int a = 1; a < argc; ++a) {
-    if (!std::strcmp(argv[a], "--n") && a + 1 < argc) n = std::atoi(argv[++a]);
-    else if (!std::strcmp(argv[a], "--k") && a + 1 < argc) k = std::atoi(argv[++a]);
-    else if (!std::strcmp(argv[a], "--repeat") && a + 1 < argc) repeat = std::atoi(argv[++a]);
-    else if (!std::strcmp(argv[a], "--spectrum")) spectrum = true;
+    if (!std::strcmp(argv[a], "--n") && a + 1 < argc)
+      n = std::atoi(argv[++a]);
+    else if (!std::strcmp(argv[a], "--k") && a + 1 < argc)
+      k = std::atoi(argv[++a]);
+    else if (!std::strcmp(argv[a], "--repeat") && a + 1 < argc)
+      repeat = std::atoi(argv[++a]);
+    else if (!std::strcmp(argv[a], "--spectrum"))
+      spectrum = true;
     else {
       std::fprintf(stderr, "usage: mds_bench [--n 2000] [--k 5] [--repeat 7] [--spectrum]\n");
       return 2;

@@ -1,8 +1,7 @@
 #include "common/seeding/mds.h"
 
-#include <omp.h>
-
 #include <Spectra/SymEigsSolver.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -26,45 +25,47 @@ constexpr double kSymmetryTolerance = 1e-9;
 constexpr double kLanczosTolerance = 1e-12;
 constexpr int kLanczosMaxRestarts = 1000;
 
-int ThreadCount(int threads) {
-  return threads > 0 ? threads : omp_get_max_threads();
-}
+int ThreadCount(int threads) { return threads > 0 ? threads : omp_get_max_threads(); }
 
 absl::Status Validate(const Eigen::MatrixXd &d, int k) {
   if (k < 1 || k > kMaxMdsDimensions)
-    return status::InvalidField(
-        "k", absl::StrCat("must be in [1, ", kMaxMdsDimensions, "], got ", k));
+    return status::InvalidField("k",
+                                absl::StrCat("must be in [1, ", kMaxMdsDimensions, "], got ", k));
   if (d.rows() == 0 || d.rows() != d.cols())
-    return status::InvalidField(
-        "distances", absl::StrCat("must be a nonempty square matrix, got ",
-                                  d.rows(), " x ", d.cols()));
+    return status::InvalidField("distances", absl::StrCat("must be a nonempty square matrix, got ",
+                                                          d.rows(), " x ", d.cols()));
   const int64_t n = d.rows();
-  double largest = 0;
-  for (int64_t j = 0; j < n; ++j)
-    for (int64_t i = 0; i < n; ++i) {
-      const double x = d(i, j);
-      if (!std::isfinite(x) || x < 0)
-        return status::InvalidField(
-            absl::StrCat("distances(", i, ", ", j, ")"),
-            absl::StrCat("must be finite and >= 0, got ", x));
-      largest = std::max(largest, x);
-    }
-  const double tolerance = kSymmetryTolerance * largest;
-  for (int64_t j = 0; j < n; ++j) {
-    if (d(j, j) > tolerance)
-      return status::InvalidField(
-          absl::StrCat("distances(", j, ", ", j, ")"),
-          absl::StrCat("must be 0 (a diagonal entry), got ", d(j, j)));
-    for (int64_t i = j + 1; i < n; ++i)
-      if (std::abs(d(i, j) - d(j, i)) > tolerance)
-        return status::InvalidField(
-            absl::StrCat("distances(", i, ", ", j, ")"),
-            absl::StrCat(
-                "must equal distances(", j, ", ", i, ") within ",
-                kSymmetryTolerance,
-                " of the largest entry (the matrix must be symmetric), got ",
-                d(i, j), " and ", d(j, i)));
+  // Whole-matrix reductions first (vectorised); the loops that name the entry run on failure.
+  if (!d.allFinite() || (d.array() < 0).any()) {
+    for (int64_t j = 0; j < n; ++j)
+      for (int64_t i = 0; i < n; ++i)
+        if (!std::isfinite(d(i, j)) || d(i, j) < 0)
+          return status::InvalidField(absl::StrCat("distances(", i, ", ", j, ")"),
+                                      absl::StrCat("must be finite and >= 0, got ", d(i, j)));
   }
+  const double tolerance = kSymmetryTolerance * d.maxCoeff();
+  for (int64_t j = 0; j < n; ++j)
+    if (d(j, j) > tolerance)
+      return status::InvalidField(absl::StrCat("distances(", j, ", ", j, ")"),
+                                  absl::StrCat("must be 0 (a diagonal entry), got ", d(j, j)));
+  // Tile against transposed tile: a whole-column loop would read d(j, i) one cache line per entry.
+  constexpr int64_t kTile = 32;
+  for (int64_t jb = 0; jb < n; jb += kTile)
+    for (int64_t ib = jb; ib < n; ib += kTile) {
+      const int64_t rows = std::min(kTile, n - ib), cols = std::min(kTile, n - jb);
+      if ((d.block(ib, jb, rows, cols) - d.block(jb, ib, cols, rows).transpose())
+              .cwiseAbs()
+              .maxCoeff() <= tolerance)
+        continue;
+      for (int64_t j = jb; j < jb + cols; ++j)
+        for (int64_t i = ib; i < ib + rows; ++i)
+          if (std::abs(d(i, j) - d(j, i)) > tolerance)
+            return status::InvalidField(
+                absl::StrCat("distances(", i, ", ", j, ")"),
+                absl::StrCat("must equal distances(", j, ", ", i, ") within ", kSymmetryTolerance,
+                             " of the largest entry (the matrix must be symmetric), got ", d(i, j),
+                             " and ", d(j, i)));
+    }
   return absl::OkStatus();
 }
 
@@ -75,8 +76,7 @@ Eigen::VectorXd SquaredRowMeans(const Eigen::MatrixXd &d, int threads) {
   const int64_t n = d.rows();
   Eigen::VectorXd r(n);
 #pragma omp parallel for schedule(static) num_threads(threads)
-  for (int64_t i = 0; i < n; ++i)
-    r[i] = d.col(i).squaredNorm() / double(n);
+  for (int64_t i = 0; i < n; ++i) r[i] = d.col(i).squaredNorm() / double(n);
   return r;
 }
 
@@ -88,10 +88,9 @@ Eigen::VectorXd SquaredRowMeans(const Eigen::MatrixXd &d, int threads) {
 // 1e-22. A shift changes neither the eigenvectors nor the Lanczos convergence
 // rate (which depends on ratios of eigenvalue gaps).
 class ShiftedCentredOp {
-public:
+ public:
   using Scalar = double;
-  ShiftedCentredOp(const Eigen::MatrixXd &d, const Eigen::VectorXd &r,
-                   double shift, int threads)
+  ShiftedCentredOp(const Eigen::MatrixXd &d, const Eigen::VectorXd &r, double shift, int threads)
       : d_(d), r_(r), m_(r.mean()), shift_(shift), threads_(threads) {}
   Eigen::Index rows() const { return d_.rows(); }
   void perform_op(const double *x_in, double *y_out) const {
@@ -110,7 +109,7 @@ public:
     }
   }
 
-private:
+ private:
   const Eigen::MatrixXd &d_;
   const Eigen::VectorXd &r_;
   double m_, shift_;
@@ -118,8 +117,8 @@ private:
 };
 
 struct EigenPairs {
-  Eigen::VectorXd values;  // descending
-  Eigen::MatrixXd vectors; // unit columns
+  Eigen::VectorXd values;   // descending
+  Eigen::MatrixXd vectors;  // unit columns
 };
 
 EigenPairs DenseTopK(const Eigen::MatrixXd &d, int k) {
@@ -132,8 +131,7 @@ EigenPairs DenseTopK(const Eigen::MatrixXd &d, int k) {
   return out;
 }
 
-absl::StatusOr<EigenPairs> LanczosTopK(const Eigen::MatrixXd &d,
-                                       const Eigen::VectorXd &r, int k,
+absl::StatusOr<EigenPairs> LanczosTopK(const Eigen::MatrixXd &d, const Eigen::VectorXd &r, int k,
                                        int threads) {
   // ||B||_2 <= 1/2 ||D^2||_2 (||J||_2 = 1), and the spectral radius of the
   // symmetric D^2 is at most its largest row sum, n max(r). Twice that bound
@@ -147,27 +145,24 @@ absl::StatusOr<EigenPairs> LanczosTopK(const Eigen::MatrixXd &d,
   // as a Status.
   try {
     solver.init();
-    solver.compute(Spectra::SortRule::LargestAlge, kLanczosMaxRestarts,
-                   kLanczosTolerance, Spectra::SortRule::LargestAlge);
+    solver.compute(Spectra::SortRule::LargestAlge, kLanczosMaxRestarts, kLanczosTolerance,
+                   Spectra::SortRule::LargestAlge);
   } catch (const std::exception &e) {
     return absl::InternalError(
         absl::StrCat("classical MDS: the Lanczos solver failed: ", e.what()));
   }
   if (solver.info() != Spectra::CompInfo::Successful)
-    return absl::InternalError(
-        absl::StrCat("classical MDS: Lanczos did not converge to ", k,
-                     " eigenpairs of the ", n, " x ", n, " matrix"));
+    return absl::InternalError(absl::StrCat("classical MDS: Lanczos did not converge to ", k,
+                                            " eigenpairs of the ", n, " x ", n, " matrix"));
   EigenPairs out{solver.eigenvalues().array() - shift, solver.eigenvectors()};
   return out;
 }
 
 // sum over i < j of (|x_i - x_j| - d_ij)^2 and of d_ij^2, per row then in row
 // order.
-double RelativeStress(const Eigen::MatrixXd &d, const Eigen::MatrixXd &x,
-                      int threads) {
+double RelativeStress(const Eigen::MatrixXd &d, const Eigen::MatrixXd &x, int threads) {
   const int64_t n = d.rows();
-  const Eigen::MatrixXd xt =
-      x.transpose(); // columns are points: contiguous per point
+  const Eigen::MatrixXd xt = x.transpose();  // columns are points: contiguous per point
   std::vector<double> err(size_t(n), 0.0), ref(size_t(n), 0.0);
 #pragma omp parallel for schedule(dynamic, 16) num_threads(threads)
   for (int64_t j = 0; j < n; ++j) {
@@ -190,24 +185,21 @@ double RelativeStress(const Eigen::MatrixXd &d, const Eigen::MatrixXd &x,
 }
 
 // ||B||_F^2 from D, one pass, per column then in column order.
-double CentredSquaredNorm(const Eigen::MatrixXd &d, const Eigen::VectorXd &r,
-                          int threads) {
+double CentredSquaredNorm(const Eigen::MatrixXd &d, const Eigen::VectorXd &r, int threads) {
   const int64_t n = d.rows();
   const double m = r.mean();
   std::vector<double> col(size_t(n), 0.0);
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int64_t j = 0; j < n; ++j) {
     const double c = m - r[j];
-    col[size_t(j)] =
-        (0.5 * (d.col(j).array().square() - r.array() + c)).square().sum();
+    col[size_t(j)] = (0.5 * (d.col(j).array().square() - r.array() + c)).square().sum();
   }
   double s = 0;
-  for (double c : col)
-    s += c;
+  for (double c : col) s += c;
   return s;
 }
 
-} // namespace
+}  // namespace
 
 Eigen::MatrixXd DoubleCentre(const Eigen::MatrixXd &distances) {
   const Eigen::MatrixXd d2 = distances.array().square().matrix();
@@ -221,10 +213,8 @@ Eigen::MatrixXd DoubleCentre(const Eigen::MatrixXd &distances) {
   return b;
 }
 
-absl::StatusOr<MdsResult> ClassicalMds(const Eigen::MatrixXd &distances, int k,
-                                       int threads) {
-  if (absl::Status s = Validate(distances, k); !s.ok())
-    return s;
+absl::StatusOr<MdsResult> ClassicalMds(const Eigen::MatrixXd &distances, int k, int threads) {
+  if (absl::Status s = Validate(distances, k); !s.ok()) return s;
   threads = ThreadCount(threads);
   const int64_t n = distances.rows();
   const Eigen::VectorXd r = SquaredRowMeans(distances, threads);
@@ -236,8 +226,7 @@ absl::StatusOr<MdsResult> ClassicalMds(const Eigen::MatrixXd &distances, int k,
     pairs = DenseTopK(distances, k);
   } else {
     absl::StatusOr<EigenPairs> lanczos = LanczosTopK(distances, r, k, threads);
-    if (!lanczos.ok())
-      return lanczos.status();
+    if (!lanczos.ok()) return lanczos.status();
     pairs = *std::move(lanczos);
   }
   MdsResult result;
@@ -253,16 +242,13 @@ absl::StatusOr<MdsResult> ClassicalMds(const Eigen::MatrixXd &distances, int k,
     Eigen::Index arg = 0;
     pairs.vectors.col(c).cwiseAbs().maxCoeff(&arg);
     const double sign = pairs.vectors(arg, c) < 0 ? -1.0 : 1.0;
-    result.coordinates.col(c) =
-        sign * std::sqrt(pairs.values[c]) * pairs.vectors.col(c);
+    result.coordinates.col(c) = sign * std::sqrt(pairs.values[c]) * pairs.vectors.col(c);
   }
-  result.stress_relative =
-      RelativeStress(distances, result.coordinates, threads);
+  result.stress_relative = RelativeStress(distances, result.coordinates, threads);
   const double b_norm2 = CentredSquaredNorm(distances, r, threads);
-  result.captured_fraction = b_norm2 > 0
-                                 ? result.eigenvalues.squaredNorm() / b_norm2
-                                 : (kept == 0 ? 1.0 : 0.0);
+  result.captured_fraction =
+      b_norm2 > 0 ? result.eigenvalues.squaredNorm() / b_norm2 : (kept == 0 ? 1.0 : 0.0);
   return result;
 }
 
-} // namespace clearflow::seeding
+}  // namespace clearflow::seeding

@@ -70,11 +70,10 @@ struct MdsResult {
 // when k is outside [1, kMaxMdsDimensions]. Internal when the eigensolver does
 // not converge (not seen on a valid matrix).
 absl::StatusOr<MdsResult> ClassicalMds(const Eigen::MatrixXd &distances,
-                                       int k = kDefaultMdsDimensions,
-                                       int threads = 0);
+                                       int k = kDefaultMdsDimensions, int threads = 0);
 
 // The double-centred matrix B = -1/2 J D^2 J, formed densely (n^2 doubles): the
 // reference of the tests and of small matrices. No validation.
 Eigen::MatrixXd DoubleCentre(const Eigen::MatrixXd &distances);
 
-} // namespace clearflow::seeding
+}  // namespace clearflow::seeding
