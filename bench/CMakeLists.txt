@@ -68,3 +68,8 @@ clearflow_add_bench(hausdorff_bench SOURCES hausdorff_bench.cc LIBS clearflow::s
 # points, 5 surfaces), per stage and per method, and the resampled matrix's error against the exact.
 clearflow_add_bench(seeding_bench SOURCES seeding_bench.cc LIBS clearflow::seeding clearflow::io OpenMP::OpenMP_CXX)
 target_compile_definitions(seeding_bench PRIVATE CLEARFLOW_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+# Classical MDS (Paper E's streamline embedding): n = 2000 into k = 5 on 1 and 2 threads, for the
+# anchor's swiss-roll geodesic matrix kind, random R^10 points and ABC-flow Hausdorff matrices
+# (--spectrum: the share of B's positive spectrum each k keeps). Compare with RESULTS.md's eigsh.
+clearflow_add_bench(mds_bench SOURCES mds_bench.cc
+                    LIBS clearflow::seeding clearflow::analytic OpenMP::OpenMP_CXX)
