@@ -41,6 +41,12 @@ struct CollectContext {
   std::vector<Hit>* hits;
 };
 
+// Embree's primID indexes the item's own triangles first, then its tubes' (Build's order).
+void MapPrimitives(const std::vector<int64_t>& item_triangles, std::vector<Hit>& hits) {
+  for (Hit& h : hits)
+    if (h.primitive >= item_triangles[size_t(h.item)]) h.primitive = -1;
+}
+
 void CollectAndReject(const RTCFilterFunctionNArguments* args) {
   auto* collect = reinterpret_cast<CollectContext*>(args->context);
   for (unsigned i = 0; i < args->N; ++i) {
@@ -48,6 +54,7 @@ void CollectAndReject(const RTCFilterFunctionNArguments* args) {
     Hit hit;
     hit.t = RTCRayN_tfar(args->ray, args->N, i);  // a candidate's distance is in the ray's tfar
     hit.item = int(RTCHitN_geomID(args->hit, args->N, i));
+    hit.primitive = int64_t(RTCHitN_primID(args->hit, args->N, i));  // raw: mapped by the caller
     const Eigen::Vector3f n(RTCHitN_Ng_x(args->hit, args->N, i), RTCHitN_Ng_y(args->hit, args->N, i),
                             RTCHitN_Ng_z(args->hit, args->N, i));
     const float length = n.norm();
@@ -193,6 +200,7 @@ absl::StatusOr<RayScene> RayScene::Build(std::span<const SceneItem> items, const
       area += 0.5 * (b - a).cross(c - a).norm();
     }
     out.item_area_.push_back(area);
+    out.item_triangles_.push_back(int64_t(g.triangles.size()));
   }
   out.triangles_ = total;
   out.fit_lo_ = fit.lo, out.fit_hi_ = fit.hi, out.vertex_lo_ = vertices.lo, out.vertex_hi_ = vertices.hi;
@@ -258,6 +266,7 @@ void RayScene::AllHits(const view::Ray& ray, std::vector<Hit>& hits) const {
   collect.hits = &hits;
   RTCRayHit rh = EmbreeRay(ray);
   rtcIntersect1(embree_->scene, &collect.context, &rh);
+  MapPrimitives(item_triangles_, hits);
   if (hits.size() < 2) return;
   std::sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& b) { return a.t < b.t; });
   // Merge the hits of one item that lie within merge_distance of an earlier kept one.
@@ -274,6 +283,26 @@ void RayScene::AllHits(const view::Ray& ray, std::vector<Hit>& hits) const {
   hits.resize(kept);
 }
 
+void RayScene::EveryHit(const view::Ray& ray, std::vector<Hit>& hits) const {
+  hits.clear();
+  CollectContext collect;
+  rtcInitIntersectContext(&collect.context);
+  collect.context.filter = CollectAndReject;
+  collect.hits = &hits;
+  RTCRayHit rh = EmbreeRay(ray);
+  rtcIntersect1(embree_->scene, &collect.context, &rh);
+  // Embree may offer one triangle more than once (a primitive referenced from two BVH leaves):
+  // keep its nearest offer. Raw primIDs still tell tube triangles apart here.
+  std::sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& b) {
+    return a.item != b.item ? a.item < b.item : a.primitive != b.primitive ? a.primitive < b.primitive : a.t < b.t;
+  });
+  hits.erase(std::unique(hits.begin(), hits.end(),
+                         [](const Hit& a, const Hit& b) { return a.item == b.item && a.primitive == b.primitive; }),
+             hits.end());
+  std::sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& b) { return a.t < b.t; });
+  MapPrimitives(item_triangles_, hits);
+}
+
 std::optional<Hit> RayScene::FirstHit(const view::Ray& ray) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);  // no filter: Embree keeps the nearest hit
@@ -283,6 +312,7 @@ std::optional<Hit> RayScene::FirstHit(const view::Ray& ray) const {
   Hit hit;
   hit.t = rh.ray.tfar;
   hit.item = int(rh.hit.geomID);
+  hit.primitive = int64_t(rh.hit.primID) < item_triangles_[rh.hit.geomID] ? int64_t(rh.hit.primID) : -1;
   const Eigen::Vector3f n(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
   const float length = n.norm();
   hit.normal = length > 0 ? Eigen::Vector3f(n / length) : Eigen::Vector3f::Zero();

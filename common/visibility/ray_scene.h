@@ -8,6 +8,7 @@
 // is one Embree geometry, so a hit names its item.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <span>
@@ -42,6 +43,9 @@ struct Hit {
   float t = 0;                                      // distance along the ray
   int item = -1;                                    // index into the items given to Build
   Eigen::Vector3f normal = Eigen::Vector3f::Zero();  // unit geometric normal of the triangle
+  // The triangle hit: its index in the item's mesh::PolyData::triangles, or -1 for a triangle of
+  // a tube built for the item's curves (tube triangles have no index of the caller's).
+  int64_t primitive = -1;
 };
 
 // Scenes up to this many triangles (tubes included): the renderer's per-object limit.
@@ -80,6 +84,12 @@ class RayScene {
   // first). Hits of one item closer than merge_distance() along the ray are one crossing: a ray
   // through an edge or a vertex shared by several triangles hits each of them. Thread-safe.
   void AllHits(const view::Ray& ray, std::vector<Hit>& hits) const;
+  // Every triangle `ray` crosses within [t_near, t_far], each once, nearest first, with no merging:
+  // a ray through an edge shared by two triangles of one item names both (what a triangle-pair
+  // query needs, where AllHits' one-crossing-per-layer answer would drop a pair). A ray exactly
+  // through a shared edge or vertex names at least one triangle there (Embree's watertight test),
+  // not necessarily all of them. Thread-safe.
+  void EveryHit(const view::Ray& ray, std::vector<Hit>& hits) const;
   // The nearest crossing of `ray` within [t_near, t_far], or none. Thread-safe.
   std::optional<Hit> FirstHit(const view::Ray& ray) const;
   // 1e-5 of the scene's diagonal: well above float rounding of t, well below any layer spacing
@@ -92,6 +102,7 @@ class RayScene {
 
   std::unique_ptr<Embree> embree_;
   std::vector<double> item_area_;
+  std::vector<int64_t> item_triangles_;  // the item's own triangles (tubes' come after them)
   size_t triangles_ = 0;
   float tube_width_ = 0;
   float merge_distance_ = 0;

@@ -2,9 +2,11 @@
 // stacks of planes, tubes; and the refusals of bad input.
 #include "common/visibility/view_figures.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
+#include "Eigen/Geometry"
 #include "common/view/line_widths.h"
 #include "common/view/view_sphere.h"
 #include "gtest/gtest.h"
@@ -336,6 +338,63 @@ TEST(RayScene, AllHitsAreSortedAndNameTheirItem) {
   ASSERT_TRUE(scene.FirstHit(at_vertex).has_value());
   EXPECT_EQ(scene.FirstHit(at_vertex)->item, 1);
   EXPECT_FALSE(scene.FirstHit(view::Ray{Eigen::Vector3f(3, 5, 0), -Eigen::Vector3f::UnitY(), 0, 100}));
+}
+
+TEST(RayScene, HitsNameTheirTriangleAndEveryHitKeepsEachOne) {
+  // A 1 x 1 square of 2 x 2 quads (8 triangles) in y = 1, and a curve whose tube lies behind it.
+  const mesh::PolyData a = Square(Eigen::Vector3f(0, 1, 0), Eigen::Vector3f::UnitX(), Eigen::Vector3f::UnitZ(), 1, 2);
+  mesh::PolyData curve;
+  curve.points = {Eigen::Vector3f(0.3f, -1, -1), Eigen::Vector3f(0.3f, -1, 1)};
+  const int64_t ids[] = {0, 1};
+  curve.AddLine(ids);
+  const RayScene scene = Build({&a, &curve});
+  // Through the inside of one triangle: its index, checked against the triangle's own corners.
+  const view::Ray inside{Eigen::Vector3f(0.3f, 5, 0.1f), -Eigen::Vector3f::UnitY(), 0, 100};
+  std::vector<Hit> hits;
+  scene.EveryHit(inside, hits);
+  ASSERT_EQ(hits.size(), 3u);  // the square, then the tube's near and far sides
+  ASSERT_GE(hits[0].primitive, 0);
+  ASSERT_LT(hits[0].primitive, int64_t(a.triangles.size()));
+  const auto& t = a.triangles[size_t(hits[0].primitive)];
+  const Eigen::Vector3f p(0.3f, 1, 0.1f);
+  const Eigen::Vector3f p0 = a.points[size_t(t[0])], p1 = a.points[size_t(t[1])], p2 = a.points[size_t(t[2])];
+  // p inside the triangle: the three sub-triangles' areas add up to the triangle's.
+  const float whole = (p1 - p0).cross(p2 - p0).norm();
+  const float parts = (p1 - p).cross(p2 - p).norm() + (p2 - p).cross(p0 - p).norm() + (p0 - p).cross(p1 - p).norm();
+  EXPECT_NEAR(parts, whole, 1e-5f);
+  EXPECT_EQ(hits[1].item, 1);
+  EXPECT_EQ(hits[1].primitive, -1);  // a tube triangle
+  EXPECT_EQ(hits[2].primitive, -1);
+  ASSERT_TRUE(scene.FirstHit(inside).has_value());
+  EXPECT_EQ(scene.FirstHit(inside)->primitive, hits[0].primitive);
+  scene.AllHits(inside, hits);
+  ASSERT_FALSE(hits.empty());
+  EXPECT_EQ(hits[0].item, 0);
+  EXPECT_GE(hits[0].primitive, 0);
+  // Through the centre vertex, shared by 6 triangles (the diagonals of the 4 quads meet at the
+  // centre in 2 of them): Embree's watertight test names at least one of them, and EveryHit
+  // each named one once, all of them triangles at the centre.
+  const view::Ray at_vertex{Eigen::Vector3f(0, 5, 0), -Eigen::Vector3f::UnitY(), 0, 4.2f};
+  scene.EveryHit(at_vertex, hits);
+  std::vector<int64_t> seen;
+  for (const Hit& h : hits) seen.push_back(h.primitive);
+  std::sort(seen.begin(), seen.end());
+  EXPECT_EQ(std::adjacent_find(seen.begin(), seen.end()), seen.end());
+  int64_t at_centre = 0;
+  for (const auto& tri : a.triangles)
+    for (int64_t v : tri)
+      if (a.points[size_t(v)].isApprox(Eigen::Vector3f(0, 1, 0))) ++at_centre;
+  EXPECT_GE(hits.size(), 1u);
+  EXPECT_LE(int64_t(hits.size()), at_centre);
+  for (const Hit& h : hits) {
+    ASSERT_GE(h.primitive, 0);
+    const auto& tri = a.triangles[size_t(h.primitive)];
+    EXPECT_TRUE(std::any_of(tri.begin(), tri.end(), [&](int64_t v) {
+      return a.points[size_t(v)].isApprox(Eigen::Vector3f(0, 1, 0));
+    }));
+  }
+  scene.AllHits(at_vertex, hits);
+  EXPECT_EQ(hits.size(), 1u);
 }
 
 }  // namespace
