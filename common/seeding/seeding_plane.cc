@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "Eigen/Geometry"
+
 #include "absl/strings/str_cat.h"
 #include "common/status/field_violation.h"
 
