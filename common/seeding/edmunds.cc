@@ -105,10 +105,9 @@ class IsoLines {
     } else if (crossed.size() == 4) {
       // A saddle (c0 == c2 != c1 == c3): the bilinear centre value says whether c0 and c2 are
       // joined through the middle (then the lines cut off c1 and c3) or separated.
-      const double centre = 0.25 * (*s_[size_t(plane_.Index(i, j))] +
-                                    *s_[size_t(plane_.Index(i + 1, j))] +
-                                    *s_[size_t(plane_.Index(i + 1, j + 1))] +
-                                    *s_[size_t(plane_.Index(i, j + 1))]);
+      const double centre =
+          0.25 * (*s_[size_t(plane_.Index(i, j))] + *s_[size_t(plane_.Index(i + 1, j))] +
+                  *s_[size_t(plane_.Index(i + 1, j + 1))] + *s_[size_t(plane_.Index(i, j + 1))]);
       if ((centre >= c_) == c0) {
         AddSegment(*e[0], *e[1]), AddSegment(*e[2], *e[3]);
       } else {
@@ -250,8 +249,7 @@ enum class Field { kCurvature, kBinormal };
 // The unit direction of `field` at p (sign free), or nullopt where it is undefined.
 class Directions {
  public:
-  Directions(const integrate::VelocitySource& source, double t)
-      : source_(source), t_(t) {
+  Directions(const integrate::VelocitySource& source, double t) : source_(source), t_(t) {
     const field::UniformGrid& grid = source.Grid();
     min_curvature_ = 1e-3 / std::max((grid.BoundsMax() - grid.BoundsMin()).norm(), 1e-300);
   }
@@ -321,8 +319,8 @@ std::vector<Vec3> CurvatureCurve(const Directions& directions, const Vec3& seed,
 }
 
 // The points at arc lengths spacing, 2 spacing, ... (up to `count`) along `line` from `start`.
-std::vector<Vec3> PointsAtSpacing(const Vec3& start, const std::vector<Vec3>& line,
-                                  double spacing, int count) {
+std::vector<Vec3> PointsAtSpacing(const Vec3& start, const std::vector<Vec3>& line, double spacing,
+                                  int count) {
   std::vector<Vec3> out;
   Vec3 previous = start;
   double walked = 0;
@@ -341,9 +339,9 @@ absl::Status CheckPoint(const integrate::VelocitySource& source, const SeedingPl
                         double t) {
   Vec3 u;
   if (!SampleAt(source, plane.centre, t, &u))
-    return absl::FailedPreconditionError(absl::StrCat(
-        "point: the velocity source has no velocity at the point of interest ", Str(plane.centre),
-        " (outside the domain or in a masked region)"));
+    return absl::FailedPreconditionError(
+        absl::StrCat("point: the velocity source has no velocity at the point of interest ",
+                     Str(plane.centre), " (outside the domain or in a masked region)"));
   return absl::OkStatus();
 }
 
@@ -358,8 +356,7 @@ absl::Status BaselineParams::Validate() const {
   if (!(std::isfinite(step) && step >= 0))
     return status::InvalidField("step", absl::StrCat("must be finite and >= 0, got ", step));
   if (!(std::isfinite(spacing) && spacing >= 0))
-    return status::InvalidField("spacing",
-                                absl::StrCat("must be finite and >= 0, got ", spacing));
+    return status::InvalidField("spacing", absl::StrCat("must be finite and >= 0, got ", spacing));
   if (!std::isfinite(seed_time))
     return status::InvalidField("seed_time", absl::StrCat("must be finite, got ", seed_time));
   return absl::OkStatus();
@@ -394,8 +391,8 @@ absl::StatusOr<Eigen::Matrix3d> VelocityGradient(const integrate::VelocitySource
             absl::StrCat("no velocity at ", Str(p), " for a one-sided difference"));
       j.col(a) = has_plus ? Vec3((plus - *u) / h) : Vec3((*u - minus) / h);
     } else {
-      return absl::FailedPreconditionError(absl::StrCat(
-          "no velocity on either side of ", Str(p), " along axis ", a, " (h = ", h, ")"));
+      return absl::FailedPreconditionError(absl::StrCat("no velocity on either side of ", Str(p),
+                                                        " along axis ", a, " (h = ", h, ")"));
     }
   }
   return j;
@@ -471,8 +468,8 @@ absl::StatusOr<SeedCurves> Edmunds2012Curves(const integrate::VelocitySource& so
       // Each side as far as all the further seeds could need, should the other side end early.
       const double reach = more * spacing;
       const std::vector<Vec3> ahead = PointsAtSpacing(
-          plane.centre, Trace(directions, Field::kBinormal, plane.centre, *b, reach, step),
-          spacing, more);
+          plane.centre, Trace(directions, Field::kBinormal, plane.centre, *b, reach, step), spacing,
+          more);
       const std::vector<Vec3> behind = PointsAtSpacing(
           plane.centre, Trace(directions, Field::kBinormal, plane.centre, -*b, reach, step),
           spacing, more);

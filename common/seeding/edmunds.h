@@ -26,8 +26,8 @@ namespace clearflow::seeding {
 inline constexpr int kMaxBaselineCurves = 64;
 
 struct BaselineParams {
-  int count = 1;       // N: seeding curves wanted, in [1, kMaxBaselineCurves]
-  double width = 0;    // arc length of each seeding curve, world units, > 0
+  int count = 1;     // N: seeding curves wanted, in [1, kMaxBaselineCurves]
+  double width = 0;  // arc length of each seeding curve, world units, > 0
   // Edmunds 2012 only: the RK2 step along the curvature and binormal fields, world units;
   // 0 = a quarter of the grid's smallest spacing.
   double step = 0;

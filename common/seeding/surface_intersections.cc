@@ -48,8 +48,7 @@ bool PlaneDistances(const Triangle& a, const Triangle& b, std::array<double, 3>*
 }
 
 bool Coplanar(const std::array<double, 3>& d, double tolerance) {
-  return std::abs(d[0]) <= tolerance && std::abs(d[1]) <= tolerance &&
-         std::abs(d[2]) <= tolerance;
+  return std::abs(d[0]) <= tolerance && std::abs(d[1]) <= tolerance && std::abs(d[2]) <= tolerance;
 }
 
 // Triangles with a vertex position in common (within the weld tolerance): mesh neighbours.
@@ -69,9 +68,9 @@ Triangle TriangleOf(const mesh::PolyData& g, size_t t) {
 
 absl::Status Validate(std::span<const mesh::PolyData> surfaces, const IntersectionOptions& o) {
   if (int64_t(surfaces.size()) > kMaxIntersectionSurfaces)
-    return status::InvalidField("surfaces", absl::StrCat("must hold at most ",
-                                                         kMaxIntersectionSurfaces,
-                                                         " surfaces, got ", surfaces.size()));
+    return status::InvalidField(
+        "surfaces", absl::StrCat("must hold at most ", kMaxIntersectionSurfaces, " surfaces, got ",
+                                 surfaces.size()));
   if (!(std::isfinite(o.weld_tolerance) && o.weld_tolerance >= 0))
     return status::InvalidField("weld_tolerance",
                                 absl::StrCat("must be finite and >= 0, got ", o.weld_tolerance));

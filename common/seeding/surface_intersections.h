@@ -59,7 +59,8 @@ absl::StatusOr<IntersectionCounts> CountIntersections(std::span<const mesh::Poly
 
 // The pair test CountIntersections confirms candidates with, in double: true when the closed
 // triangles a and b share a point and are not coplanar (every vertex of one within
-// `plane_tolerance` of the other's plane, or a degenerate triangle, is coplanar). Exposed for tests.
+// `plane_tolerance` of the other's plane, or a degenerate triangle, is coplanar). Exposed for
+// tests.
 bool TrianglesIntersect(const std::array<Eigen::Vector3d, 3>& a,
                         const std::array<Eigen::Vector3d, 3>& b, double plane_tolerance);
 

@@ -7,9 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <string>
 #include <memory>
 #include <set>
+#include <string>
 #include <vector>
 
 #include "Eigen/Geometry"
@@ -36,14 +36,13 @@ integrate::SteadyVelocitySource Rotation() {
 
 // u . n linear in x and y for any fixed n: u = (0.1, -0.05, 1 + 0.5 x + 0.25 y).
 integrate::SteadyVelocitySource LinearNormalFlow() {
-  return Source(testing::SampleField({17, 17, 17}, {-1, -1, -1}, {0.125, 0.125, 0.125},
-                                     [](const Vec3& p) {
-                                       return Vec3(0.1, -0.05, 1 + 0.5 * p.x() + 0.25 * p.y());
-                                     }));
+  return Source(testing::SampleField(
+      {17, 17, 17}, {-1, -1, -1}, {0.125, 0.125, 0.125},
+      [](const Vec3& p) { return Vec3(0.1, -0.05, 1 + 0.5 * p.x() + 0.25 * p.y()); }));
 }
 
-SeedingPlane PlaneAt(const integrate::VelocitySource& source, const Vec3& point,
-                     double half_side, int size) {
+SeedingPlane PlaneAt(const integrate::VelocitySource& source, const Vec3& point, double half_side,
+                     int size) {
   Vec3 u;
   EXPECT_EQ(source.Sample(point, 0, &u), field::SampleOutcome::kInside);
   absl::StatusOr<SeedingPlane> plane = MakeSeedingPlane(point, u, half_side, size);
@@ -115,9 +114,8 @@ TEST(CurvatureVector, RotationPointsToTheAxisWithOneOverR) {
 }
 
 TEST(CurvatureVector, UniformFlowHasNone) {
-  const integrate::SteadyVelocitySource source =
-      Source(testing::SampleField({9, 9, 9}, {0, 0, 0}, {0.125, 0.125, 0.125},
-                                  [](const Vec3&) { return Vec3(1, 0.5, 0.25); }));
+  const integrate::SteadyVelocitySource source = Source(testing::SampleField(
+      {9, 9, 9}, {0, 0, 0}, {0.125, 0.125, 0.125}, [](const Vec3&) { return Vec3(1, 0.5, 0.25); }));
   absl::StatusOr<Vec3> kappa = CurvatureVector(source, Vec3(0.3, 0.61, 0.5), 0);
   ASSERT_TRUE(kappa.ok()) << kappa.status();
   EXPECT_LT(kappa->norm(), 1e-9);
@@ -196,8 +194,7 @@ TEST(Edmunds2011, MissingNodesLeaveTheLevelsIntact) {
   ASSERT_FALSE(three->curves.empty());
   EXPECT_EQ(three->slots[0], 0);
   EXPECT_LT(DistanceTo(three->curves[0], point), 0.01);
-  for (size_t i = 0; i < three->curves.size(); ++i)
-    EXPECT_LT(Straightness(three->curves[i]), 1e-5);
+  for (size_t i = 0; i < three->curves.size(); ++i) EXPECT_LT(Straightness(three->curves[i]), 1e-5);
   for (size_t i = 0; i < three->curves.size(); ++i)
     for (const Vec3& p : three->curves[i])
       EXPECT_NEAR(VelocityAt(source, p).dot(plane.normal), three->iso_values[i], 1e-5);

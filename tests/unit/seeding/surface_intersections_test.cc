@@ -23,13 +23,12 @@ namespace {
 using Triangle = std::array<Eigen::Vector3d, 3>;
 
 // The surface x(s, w) over [s0, s1] x [w0, w1] on an ns x nw grid of quads, two triangles each.
-mesh::PolyData Patch(const std::function<Eigen::Vector3d(double, double)>& x, double s0,
-                     double s1, int ns, double w0, double w1, int nw) {
+mesh::PolyData Patch(const std::function<Eigen::Vector3d(double, double)>& x, double s0, double s1,
+                     int ns, double w0, double w1, int nw) {
   mesh::PolyData g;
   for (int i = 0; i <= ns; ++i)
     for (int j = 0; j <= nw; ++j)
-      g.points.push_back(
-          x(s0 + (s1 - s0) * i / ns, w0 + (w1 - w0) * j / nw).cast<float>());
+      g.points.push_back(x(s0 + (s1 - s0) * i / ns, w0 + (w1 - w0) * j / nw).cast<float>());
   auto id = [&](int i, int j) { return int64_t(i) * (nw + 1) + j; };
   for (int i = 0; i < ns; ++i)
     for (int j = 0; j < nw; ++j) {
@@ -95,8 +94,8 @@ IntersectionCounts Count(const std::vector<mesh::PolyData>& surfaces,
 
 // A tilted plane and one crossing it (generic offsets: no vertex lies on the other surface).
 std::vector<mesh::PolyData> CrossingPlanes() {
-  return {Patch([](double s, double w) { return Eigen::Vector3d(s, w, 0.003 + 0.01 * s); }, -1,
-                1, 10, -1, 1, 10),
+  return {Patch([](double s, double w) { return Eigen::Vector3d(s, w, 0.003 + 0.01 * s); }, -1, 1,
+                10, -1, 1, 10),
           Patch([](double s, double w) { return Eigen::Vector3d(0.0371 + 0.1 * w, s, w); }, -0.9,
                 0.9, 9, -0.5, 0.5, 7)};
 }
@@ -163,10 +162,10 @@ TEST(CountIntersections, ClosedSphereHasNone) {
 }
 
 TEST(CountIntersections, ParallelPlanesHaveNone) {
-  const IntersectionCounts c = Count(
-      {Patch([](double s, double w) { return Eigen::Vector3d(s, w, 0); }, -1, 1, 8, -1, 1, 8),
-       Patch([](double s, double w) { return Eigen::Vector3d(s, w, 0.01); }, -0.7, 1.3, 11, -1,
-             1, 5)});
+  const IntersectionCounts c =
+      Count({Patch([](double s, double w) { return Eigen::Vector3d(s, w, 0); }, -1, 1, 8, -1, 1, 8),
+             Patch([](double s, double w) { return Eigen::Vector3d(s, w, 0.01); }, -0.7, 1.3, 11,
+                   -1, 1, 5)});
   EXPECT_EQ(c.self, 0);
   EXPECT_EQ(c.mutual, 0);
 }
@@ -179,7 +178,8 @@ TEST(CountIntersections, UnweldedHalvesHaveNone) {
   };
   mesh::PolyData left = Patch(x, -1, 0, 7, -1, 1, 9), right = Patch(x, 0, 1, 6, -1, 1, 9);
   const int64_t shift = left.NumPoints();
-  for (auto t : right.triangles) left.triangles.push_back({t[0] + shift, t[1] + shift, t[2] + shift});
+  for (auto t : right.triangles)
+    left.triangles.push_back({t[0] + shift, t[1] + shift, t[2] + shift});
   left.points.insert(left.points.end(), right.points.begin(), right.points.end());
   const IntersectionCounts c = Count({left});
   EXPECT_EQ(c.self, 0);
@@ -241,8 +241,8 @@ TEST(CountIntersections, LargeStripIsThreadCountIndependent) {
   auto timed = [&](int threads, double* ms) {
     const auto start = std::chrono::steady_clock::now();
     const IntersectionCounts c = Count({strip}, {.threads = threads});
-    *ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-              .count();
+    *ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return c.self;
   };
   double ms1 = 0, ms_all = 0;
