@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "Eigen/Geometry"
 #include "absl/strings/str_cat.h"
 #include "common/seeding/curve_surface.h"
 #include "common/seeding/dense_streamlines.h"
@@ -23,7 +24,7 @@ double SecondsSince(Clock::time_point start) { return std::chrono::duration<doub
 
 // The inputs that fix the first four stages, resolved (automatic values filled in).
 struct SimilarityKey {
-  const field::UniformGrid* grid = nullptr;  // the field's (SeedingCache::data_key names the values)
+  const field::UniformGrid* field_grid = nullptr;  // the field's (SeedingCache::data_key names the values)
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
   double half_side = 0, half_length = 0, seed_time = 0, streamline_step = 0;
   int grid = 0, matrix_points = 0, dimensions = 0;
@@ -73,6 +74,18 @@ void AddNormalVelocity(const integrate::VelocitySource& source, const SeedingPla
   mesh.PointArray("u_dot_n", 1).values = std::move(values);
 }
 
+// log10 of lambda_min (NaN where undefined): the eigenvalues span orders of magnitude (a few
+// streamlines that part at a wall dominate a linear colour scale), and the pattern boundaries
+// the seeding curves keep away from are their ridges.
+void AddLogEigenvalue(mesh::PolyData& mesh) {
+  const mesh::DataArray* lambda = mesh.FindPointArray("lambda_min");
+  if (!lambda) return;
+  std::vector<float> values(lambda->values.size());
+  for (size_t k = 0; k < values.size(); ++k)
+    values[k] = std::isfinite(lambda->values[k]) ? float(std::log10(std::max(double(lambda->values[k]), 1e-12))) : NAN;
+  mesh.PointArray("log10_lambda_min", 1).values = std::move(values);
+}
+
 }  // namespace
 
 struct SeedingCache::Entry {
@@ -110,7 +123,7 @@ absl::StatusOr<SeedSurfacesResult> SeedSurfaces(const integrate::VelocitySource&
                                                 const OperationControl* control, const StageHook& on_stage) {
   RETURN_IF_ERROR(CheckParams(params));
   auto stage = [&](std::string_view name, double lo, double hi) -> absl::Status {
-    if (IsCancelled(control)) return absl::CancelledError(absl::StrCat("cancelled before ", name));
+    if (IsCancelled(control)) return absl::CancelledError(absl::StrCat("cancelled before ", absl::string_view(name.data(), name.size())));
     return on_stage ? on_stage(name, lo, hi) : absl::OkStatus();
   };
   math::Vec3 velocity;
@@ -140,7 +153,7 @@ absl::StatusOr<SeedSurfacesResult> SeedSurfaces(const integrate::VelocitySource&
         "point: the velocity there is ", velocity.norm(), " (", around,
         " a grid spacing away): a stagnation point has no flow direction for the seeding plane's normal"));
   SimilarityKey key;
-  key.grid = &source.Grid();
+  key.field_grid = &source.Grid();
   key.point = params.point;
   key.half_side = 0.5 * (params.plane_scale > 0 ? params.plane_scale : kDefaultPlaneScale) * params.width;
   key.half_length = 0.5 * params.length;
@@ -195,6 +208,7 @@ absl::StatusOr<SeedSurfacesResult> SeedSurfaces(const integrate::VelocitySource&
     ASSIGN_OR_RETURN(entry->field, ComputeSimilarityField(entry->plane, mds.coordinates, entry->dense.node_row));
     entry->plane_mesh = PlaneToPolyData(entry->plane, entry->field);
     AddNormalVelocity(source, entry->plane, params.seed_time, entry->plane_mesh);
+    AddLogEigenvalue(entry->plane_mesh);
     entry->seconds.tensor = SecondsSince(start);
     c.entry_ = std::move(entry);
   }
@@ -232,7 +246,7 @@ absl::StatusOr<SeedSurfacesResult> SeedSurfaces(const integrate::VelocitySource&
   out.seconds.curves = SecondsSince(start);
   if (out.seed_curves.empty())
     return absl::FailedPreconditionError(
-        absl::StrCat("point: ", SeedingMethodName(params.method), " found no seeding curve there"));
+        absl::StrCat("point: ", std::string(SeedingMethodName(params.method)), " found no seeding curve there"));
 
   RETURN_IF_ERROR(stage("surfaces", 0.6, 0.85));
   start = Clock::now();

@@ -70,7 +70,7 @@ struct StageSeconds {
 
 struct SeedSurfacesResult {
   SeedingPlane plane;
-  // The plane as triangles with "lambda_min", "lambda_max", "e_min", "e_max", "valid" and
+  // The plane as triangles with "lambda_min" (and "log10_lambda_min"), "lambda_max", "e_min", "e_max", "valid" and
   // "u_dot_n" (the velocity's component along the normal: edmunds2011's scalar).
   mesh::PolyData plane_mesh;
   int64_t streamline_count = 0;  // lattice nodes with a curve

@@ -10,6 +10,46 @@
 namespace clearflow::seeding {
 namespace {
 
+// A tensor line that meets a degenerate point of the field (where the two eigenvalues cross and
+// the eigenvectors swap) turns sharply there: sign continuity alone lets it fold back and run to
+// and fro between two such points. The line is cut where its direction turns by more than
+// kMaxTurnDegrees in one step, on both sides of its start.
+constexpr double kMaxTurnDegrees = 45;
+
+TensorLine TrimAtTurns(const TensorLine& line) {
+  const size_t n = line.points.size();
+  if (n < 3) return line;
+  const double cos_max = std::cos(kMaxTurnDegrees * M_PI / 180);
+  auto turned = [&](size_t a, size_t b, size_t c) {
+    const Eigen::Vector2d u = line.points[b] - line.points[a], v = line.points[c] - line.points[b];
+    const double nu = u.norm(), nv = v.norm();
+    return nu > 0 && nv > 0 && u.dot(v) < cos_max * nu * nv;
+  };
+  const size_t start = size_t(line.start_index);
+  size_t last = n - 1, first = 0;
+  for (size_t k = start + 1; k + 1 < n; ++k)
+    if (k >= 1 && turned(k - 1, k, k + 1)) {
+      last = k;
+      break;
+    }
+  for (size_t k = start; k >= 1 && k + 1 < n; --k)
+    if (turned(k - 1, k, k + 1)) {
+      first = k;
+      break;
+    }
+  if (first == 0 && last == n - 1) return line;
+  TensorLine out = line;
+  out.points.assign(line.points.begin() + std::ptrdiff_t(first), line.points.begin() + std::ptrdiff_t(last) + 1);
+  out.metric_length.clear();
+  for (size_t k = first; k <= last; ++k) out.metric_length.push_back(line.metric_length[k] - line.metric_length[first]);
+  out.start_index = int64_t(start - first);
+  out.length = 0;
+  for (size_t k = 1; k < out.points.size(); ++k) out.length += (out.points[k] - out.points[k - 1]).norm();
+  if (first > 0) out.backward_end = TensorLineEnd::kDegenerate;
+  if (last < n - 1) out.forward_end = TensorLineEnd::kDegenerate;
+  return out;
+}
+
 // The point at metric length m along `line` (interpolated between its points).
 Eigen::Vector2d AtMetric(const TensorLine& line, double m) {
   const std::vector<double>& s = line.metric_length;
@@ -56,7 +96,8 @@ absl::StatusOr<SimilarityCurves> TraceSimilarityCurves(const SimilarityField& fi
 
   SimilarityCurves out;
   auto add_min_line = [&](const Eigen::Vector2d& centre) {
-    const absl::StatusOr<TensorLine> line = TraceTensorLine(field, centre, line_params);
+    absl::StatusOr<TensorLine> line = TraceTensorLine(field, centre, line_params);
+    if (line.ok()) *line = TrimAtTurns(*line);
     out.centres.push_back(centre);
     if (line.ok() && line->points.size() >= 2) {
       out.curves.push_back(line->points);
@@ -79,7 +120,7 @@ absl::StatusOr<SimilarityCurves> TraceSimilarityCurves(const SimilarityField& fi
   max_params.eigenvector = Eigenvector::kMax;
   max_params.half_length = 2 * plane.half_side * std::sqrt(2.0);  // to the plane's edge
   const absl::StatusOr<TensorLine> traced_max = TraceTensorLine(field, origin, max_params);
-  const TensorLine max_line = traced_max.ok() ? *traced_max : TensorLine();
+  const TensorLine max_line = traced_max.ok() ? TrimAtTurns(*traced_max) : TensorLine();
   out.max_line = max_line.points;
   if (max_line.points.size() < 2 || !(max_line.metric_length.back() > 0)) {
     // No dissimilarity to follow (a uniform flow): spread evenly along the plane's v axis instead.

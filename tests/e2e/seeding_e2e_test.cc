@@ -20,13 +20,15 @@ using nlohmann::json;
 
 class SeedingE2eTest : public CliSuite {};
 
-const std::vector<std::string> kSeed = {"seed-surfaces", "builtin/converging_diverging", "--point", "-0.6,0.3,0",
-                                        "--count", "2", "--width", "0.3", "--length", "1.6", "--views", "6"};
+// The inputs on the flow of Fig. 4.11, less the count.
+const std::vector<std::string> kSeedAny = {"seed-surfaces", "builtin/converging_diverging", "--point", "-0.6,0.3,0",
+                                           "--width", "0.3", "--length", "1.6", "--views", "6"};
 
 std::vector<std::string> With(std::vector<std::string> args, const std::vector<std::string>& more) {
   args.insert(args.end(), more.begin(), more.end());
   return args;
 }
+const std::vector<std::string> kSeed = With(kSeedAny, {"--count", "2"});
 
 TEST_F(SeedingE2eTest, JsonKeysFilesAndObjects) {
   const std::string s = NewSession();
@@ -87,15 +89,16 @@ TEST_F(SeedingE2eTest, EveryMethodWithoutASession) {
 TEST_F(SeedingE2eTest, AStreamSurfaceFromACurvedSeedCurve) {
   const std::string csv = Path("curve.csv");
   std::ofstream(csv) << "x,y,z\n-0.6,0.2,0\n-0.6,0.15,0.15\n-0.6,0,0.2\n";
-  const json r = CliJson({"stream-surface", "builtin/converging_diverging", "--seed-curve", csv, "--length", "1"});
+  const json r = CliJson(
+      {"stream-surface", "builtin/converging_diverging", "--seed-curve", csv, "--length", "1", "--out", Path("c.vtp")});
   ASSERT_TRUE(r.is_object());
-  EXPECT_GT(r.value("num_triangles", 0), 100);
+  EXPECT_GT(r.value("triangles", 0), 100);
   EXPECT_EQ(CliErrorField({"stream-surface", "builtin/converging_diverging", "--seed-curve", csv, "--seed-line",
-                           "0,0,0:1,0,0", "--length", "1"}),
+                           "0,0,0:1,0,0", "--length", "1", "--out", Path("c.vtp")}),
             "");
   std::ofstream(Path("one.csv")) << "0,0,0\n";
   EXPECT_EQ(CliErrorField({"stream-surface", "builtin/converging_diverging", "--seed-curve", Path("one.csv"),
-                           "--length", "1"}),
+                           "--length", "1", "--out", Path("c.vtp")}),
             "seed_curve");
 }
 
@@ -103,8 +106,8 @@ TEST_F(SeedingE2eTest, BadRequestsNameTheirField) {
   EXPECT_EQ(CliErrorField({"seed-surfaces", "builtin/converging_diverging", "--point", "5,0,0", "--width", "0.3",
                            "--length", "1"}),
             "point");
-  EXPECT_EQ(CliErrorField(With(kSeed, {"--count", "0"})), "count");
-  EXPECT_EQ(CliErrorField(With(kSeed, {"--count", "65"})), "count");
+  EXPECT_EQ(CliErrorField(With(kSeedAny, {"--count", "0"})), "count");
+  EXPECT_EQ(CliErrorField(With(kSeedAny, {"--count", "65"})), "count");
   EXPECT_EQ(CliErrorField({"seed-surfaces", "builtin/converging_diverging", "--point", "-0.6,0.3,0", "--width", "0",
                            "--length", "1"}),
             "width");
@@ -119,7 +122,7 @@ TEST_F(SeedingE2eTest, BadRequestsNameTheirField) {
   EXPECT_NE(stagnant.err.find("FAILED_PRECONDITION"), std::string::npos) << stagnant.err;
   EXPECT_NE(stagnant.err.find("point"), std::string::npos) << stagnant.err;
   // The server still serves.
-  EXPECT_TRUE(CliJson(With(kSeed, {"--count", "1", "--no-figures"})).is_object());
+  EXPECT_TRUE(CliJson(With(kSeedAny, {"--count", "1", "--no-figures"})).is_object());
 }
 
 }  // namespace

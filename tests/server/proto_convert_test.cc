@@ -422,7 +422,7 @@ TEST(ProtoConvertTest, FittedSeedLinesGiveNearSquareCells) {
     ASSERT_TRUE(line.ok()) << line.status();
     auto params = FrontParams(step, ArcLength(0.04), line->curve);
     ASSERT_TRUE(params.ok()) << params.status();
-    auto used = FitSeedLineToFronts(fitted ? 0 : 100, a, b, duct, &*line, &*params);
+    auto used = FitSeedLineToFronts(fitted ? 0 : 100, duct, &*line, &*params);
     ASSERT_TRUE(used.ok()) << used.status();
     EXPECT_EQ(*used, fitted ? 17 : 100);
     EXPECT_EQ(line->curve.Samples(), *used);
@@ -454,7 +454,7 @@ TEST(ProtoConvertTest, TimeFrontsFitTheSeedLineToTheMedianSpeed) {
   auto params = FrontParams(step, IntegrationTime(0.03), line->curve);
   ASSERT_TRUE(params.ok()) << params.status();
   EXPECT_NEAR(FrontSpacing(*params, line->curve, duct), 0.001 * 0.84, 1e-9);
-  auto used = FitSeedLineToFronts(0, a, b, duct, &*line, &*params);
+  auto used = FitSeedLineToFronts(0, duct, &*line, &*params);
   ASSERT_TRUE(used.ok());
   EXPECT_EQ(*used, 20);
   EXPECT_NEAR(params->max_edge_length, 0.016 / 19, 1e-12);
@@ -463,14 +463,14 @@ TEST(ProtoConvertTest, TimeFrontsFitTheSeedLineToTheMedianSpeed) {
   auto outside = SeedLineFromProto(c, d, 0);
   ASSERT_TRUE(outside.ok());
   EXPECT_TRUE(std::isnan(FrontSpacing(*params, outside->curve, duct)));
-  auto fallback = FitSeedLineToFronts(0, c, d, duct, &*outside, &*params);
+  auto fallback = FitSeedLineToFronts(0, duct, &*outside, &*params);
   ASSERT_TRUE(fallback.ok());
   EXPECT_EQ(*fallback, kDefaultSeedPoints);
   // An explicit count is kept, and so is the target edge.
   auto explicit_line = SeedLineFromProto(a, b, 7);
   ASSERT_TRUE(explicit_line.ok());
   params->max_edge_length = 0.123;
-  auto kept = FitSeedLineToFronts(7, a, b, duct, &*explicit_line, &*params);
+  auto kept = FitSeedLineToFronts(7, duct, &*explicit_line, &*params);
   ASSERT_TRUE(kept.ok());
   EXPECT_EQ(*kept, 7);
   EXPECT_EQ(explicit_line->points.size(), 7u);
@@ -515,6 +515,33 @@ TEST(ProtoConvertTest, BadPatchesNameTheField) {
   r = good();
   *r.mutable_edge_q() = V(2, 0, 0);  // parallel to edge_p: no patch
   ExpectError(PatchFromProto(r).status(), absl::StatusCode::kInvalidArgument, {"seeding patch"});
+}
+
+TEST(ProtoConvertTest, SeedCurveIsAPolylineSampledByArcLength) {
+  google::protobuf::RepeatedPtrField<v1::Vec3> curve;
+  for (const v1::Vec3& p : {V(0, 0, 0), V(1, 0, 0), V(1, 1, 0)}) *curve.Add() = p;
+  auto line = SeedCurveFromProto(curve, nullptr, nullptr, 5);
+  ASSERT_TRUE(line.ok()) << line.status();
+  ASSERT_EQ(line->points.size(), 5u);
+  EXPECT_NEAR((line->points[2] - math::Vec3(1, 0, 0)).norm(), 0, 1e-12) << "the middle of the arc length is the corner";
+  EXPECT_NEAR((line->points[3] - math::Vec3(1, 0.5, 0)).norm(), 0, 1e-12);
+  EXPECT_EQ(line->polyline.size(), 3u);
+  const v1::Vec3 start = V(0, 0, 0);
+  ExpectViolation(SeedCurveFromProto(curve, &start, nullptr, 5).status(), "seed_curve");
+  google::protobuf::RepeatedPtrField<v1::Vec3> one;
+  *one.Add() = V(0, 0, 0);
+  ExpectViolation(SeedCurveFromProto(one, nullptr, nullptr, 5).status(), "seed_curve");
+  *one.Add() = V(kNaN, 0, 0);
+  ExpectViolation(SeedCurveFromProto(one, nullptr, nullptr, 5).status(), "seed_curve[1].x");
+  google::protobuf::RepeatedPtrField<v1::Vec3> still;
+  *still.Add() = V(1, 1, 1);
+  *still.Add() = V(1, 1, 1);
+  ExpectViolation(SeedCurveFromProto(still, nullptr, nullptr, 5).status(), "seed_curve");
+  // Without a curve it is the straight line, as before.
+  const v1::Vec3 end = V(2, 0, 0);
+  auto straight = SeedCurveFromProto({}, &start, &end, 3);
+  ASSERT_TRUE(straight.ok()) << straight.status();
+  EXPECT_NEAR((straight->points[1] - math::Vec3(1, 0, 0)).norm(), 0, 1e-12);
 }
 
 }  // namespace

@@ -115,13 +115,13 @@ absl::Status WriteOutDir(CliContext& c, const SeedOptions& o, const std::string&
   RETURN_IF_ERROR(Render(c, view, o, (dir / "view.png").string()));
 
   // plane.png (Fig. 4.12b): the plane coloured by the minimum eigenvalue of the similarity
-  // tensor, its minimum eigenvectors as short lines, the seeding curves as tubes; seen along
+  // tensor (log10: it spans orders of magnitude), its minimum eigenvectors as short lines, the seeding curves as tubes; seen along
   // the plane's normal (the flow's direction at the point).
   v1::RenderRequest plane;
   plane.set_session(session);
   v1::RenderItem* field = plane.add_items();
   field->set_object(r.plane());
-  field->set_color_by("lambda_min");
+  field->set_color_by("log10_lambda_min");
   field->set_color_map("YlGnBu");
   field->set_legend(true);
   if (!r.plane_arrows().empty()) {

@@ -190,7 +190,9 @@ TEST(DenseStreamlines, ResamplingKeepsTheEndsAndSpacing) {
 
 TEST(CurveSurface, TwoWaySurfaceCoversBothSidesOfTheCurve) {
   const integrate::SteadyVelocitySource source = ConvergingDiverging();
-  const std::vector<Eigen::Vector3d> curve = {{0, -0.6, 0.6}, {0, -0.5, 0.6}, {0, -0.4, 0.65}};
+  // On the separatrix cylinder rho = 0.35 the cross flow vanishes: streamlines run straight along x.
+  std::vector<Eigen::Vector3d> curve;
+  for (const double angle : {0.0, 0.2, 0.4}) curve.emplace_back(0, 0.35 * std::cos(angle), 0.35 * std::sin(angle));
   CurveSurfaceParams p;
   p.half_length = 0.4;
   p.step = 0.03;
