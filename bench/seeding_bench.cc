@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "common/io/dataset_reader.h"
 #include "common/seeding/dense_streamlines.h"
 #include "common/seeding/hausdorff.h"
@@ -87,6 +88,36 @@ int main(int argc, char** argv) {
                   r->figures.occluded_fraction, static_cast<long long>(r->figures.self_intersections),
                   static_cast<long long>(r->figures.mutual_intersections), r->figures.redundancy, Seconds(start));
   }
+
+  // The defaults (landmark MDS, 64 points a curve) against the full matrix of 256-point curves:
+  // time, and how far the seeding curves move.
+  for (const int stride : {1, 0}) {
+    p.method = seeding::SeedingMethod::kSimilarity;
+    p.figures = false;
+    p.landmark_stride = stride;
+    p.matrix_points = stride == 1 ? 256 : 0;
+    const auto start = Clock::now();
+    absl::StatusOr<seeding::SeedSurfacesResult> r = seeding::SeedSurfaces(*source, p);
+    if (!r.ok()) return 1;
+    static std::vector<std::vector<Eigen::Vector3d>> full_curves;
+    double worst = 0;
+    if (stride == 1) {
+      full_curves = r->seed_curves;
+    } else {
+      for (size_t k = 0; k < std::min(full_curves.size(), r->seed_curves.size()); ++k) {
+        seeding::CurveSet pair;
+        pair.Add(full_curves[k]);
+        pair.Add(r->seed_curves[k]);
+        worst = std::max(worst, (*seeding::HausdorffMatrix(pair))(0, 1));
+      }
+    }
+    std::printf("%s: %.3f s (hausdorff %.3f, mds %.4f), %lld landmarks%s\n",
+                stride == 1 ? "full matrix, 256 points a curve" : "defaults (landmarks, 64 points)", Seconds(start), r->seconds.hausdorff, r->seconds.mds,
+                static_cast<long long>(r->landmarks),
+                stride == 1 ? "" : absl::StrCat(", seeding curves within ", worst, " of the full matrix's (Hausdorff)").c_str());
+  }
+  p.landmark_stride = 0;
+  p.matrix_points = 0;
 
   // The resampling's cost: the matrix of the resampled curves against that of the traced ones.
   absl::StatusOr<seeding::SeedingPlane> plane = [&]() -> absl::StatusOr<seeding::SeedingPlane> {

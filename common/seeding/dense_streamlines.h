@@ -22,10 +22,16 @@
 
 namespace clearflow::seeding {
 
+// 64 points over a full-length curve (spacing length / 63): on box/box.vtk (2,025 streamlines of
+// ~430 points, length 2) the resampled matrix is 3.8x faster than the traced curves' and off by at
+// most 0.013 (0.8 of a grid spacing; mean 0.00035 against a mean distance of 0.55), and the
+// seeding curves it gives stay within a grid spacing (bench/seeding_bench).
+inline constexpr int kDefaultMatrixPoints = 64;
+
 struct DenseParams {
   double half_length = 1;   // arc length traced each way from the seed (length units)
   double step = 0.01;       // RK4 step (length units)
-  int matrix_points = 128;  // points of a full-length curve after resampling, in [2, 100000]
+  int matrix_points = kDefaultMatrixPoints;  // points of a full-length curve after resampling, [2, 100000]
   double seed_time = 0;
   int threads = 0;
 };

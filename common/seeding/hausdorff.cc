@@ -373,6 +373,32 @@ absl::StatusOr<Eigen::MatrixXd> HausdorffMatrix(const CurveSet& curves, int thre
   return h;
 }
 
+absl::StatusOr<Eigen::MatrixXd> HausdorffColumns(const CurveSet& curves, std::span<const int64_t> columns,
+                                                 int threads) {
+  if (absl::Status s = ValidateCurves(curves); !s.ok()) return s;
+  const int64_t n = curves.size();
+  for (size_t c = 0; c < columns.size(); ++c)
+    if (columns[c] < 0 || columns[c] >= n)
+      return absl::InvalidArgumentError(
+          absl::StrFormat("columns[%d] = %d is not a curve (there are %d)", c, columns[c], n));
+  const PackedCurves packed = Pack(curves);
+  const int64_t m = int64_t(columns.size());
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, m);
+  const int num_threads = EffectiveThreads(threads);
+#pragma omp parallel for schedule(dynamic, 8) num_threads(num_threads) if (num_threads != 1)
+  for (int64_t i = 0; i < n; ++i) {
+    for (int64_t c = 0; c < m; ++c) {
+      const int64_t j = columns[size_t(c)];
+      if (j == i) continue;
+      // As HausdorffMatrix takes the pair: the lower index first.
+      const int64_t lo = std::min(i, j), hi = std::max(i, j);
+      const double forward = DirectedSquared(packed, lo, hi, 0.0);
+      h(i, c) = std::sqrt(DirectedSquared(packed, hi, lo, forward));
+    }
+  }
+  return h;
+}
+
 absl::StatusOr<Eigen::MatrixXd> HausdorffMatrixBruteForce(const CurveSet& curves, int threads) {
   if (absl::Status s = ValidateCurves(curves); !s.ok()) return s;
   const int64_t n = curves.size();

@@ -55,6 +55,13 @@ absl::StatusOr<double> DirectedHausdorff(std::span<const Eigen::Vector3d> a,
 // default); the result does not depend on the thread count. Errors: those of ValidateCurves.
 absl::StatusOr<Eigen::MatrixXd> HausdorffMatrix(const CurveSet& curves, int threads = 0);
 
+// The columns `columns` of HausdorffMatrix (n x columns.size(), entry (i, c) = the symmetric
+// distance between curve i and curve columns[c]), bitwise equal to the matrix's entries (each
+// pair is taken in the matrix's order). For landmark MDS, which needs distances to a few curves
+// only. InvalidArgument for a column index outside [0, n), or the errors of ValidateCurves.
+absl::StatusOr<Eigen::MatrixXd> HausdorffColumns(const CurveSet& curves, std::span<const int64_t> columns,
+                                                 int threads = 0);
+
 // The same matrix by visiting every point pair once (both directions in one sweep, like the
 // anchor's one_pass mode): the reference of the tests and the bench. Bitwise equal to
 // HausdorffMatrix.

@@ -10,6 +10,7 @@
 #include "common/seeding/dense_streamlines.h"
 #include "common/seeding/edmunds.h"
 #include "common/seeding/hausdorff.h"
+#include "common/seeding/landmark_mds.h"
 #include "common/seeding/mds.h"
 #include "common/seeding/similarity_curves.h"
 #include "common/seeding/similarity_tensor.h"
@@ -27,7 +28,7 @@ struct SimilarityKey {
   const field::UniformGrid* field_grid = nullptr;  // the field's (SeedingCache::data_key names the values)
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
   double half_side = 0, half_length = 0, seed_time = 0, streamline_step = 0;
-  int grid = 0, matrix_points = 0, dimensions = 0;
+  int grid = 0, matrix_points = 0, dimensions = 0, landmark_stride = 0;
   bool operator==(const SimilarityKey&) const = default;
 };
 
@@ -55,9 +56,12 @@ absl::Status CheckParams(const SeedSurfacesParams& p) {
   if (p.dimensions != 0 && (p.dimensions < 1 || p.dimensions > kMaxMdsDimensions))
     return status::InvalidField("dimensions", absl::StrCat("must be in [1, ", kMaxMdsDimensions,
                                                            "] (0 = ", kDefaultMdsDimensions, "), got ", p.dimensions));
+  if (p.landmark_stride < 0 || p.landmark_stride > kMaxLatticeSize)
+    return status::InvalidField("landmark_stride", absl::StrCat("must be in [0, ", kMaxLatticeSize,
+                                                                "] (0 = automatic, 1 = none), got ", p.landmark_stride));
   if (p.matrix_points != 0 && (p.matrix_points < 2 || p.matrix_points > 100000))
     return status::InvalidField("matrix_points",
-                                absl::StrCat("must be in [2, 100000] (0 = 128), got ", p.matrix_points));
+                                absl::StrCat("must be in [2, 100000] (0 = 64), got ", p.matrix_points));
   return absl::OkStatus();
 }
 
@@ -86,6 +90,29 @@ void AddLogEigenvalue(mesh::PolyData& mesh) {
   mesh.PointArray("log10_lambda_min", 1).values = std::move(values);
 }
 
+constexpr int64_t kMinLandmarks = 16;
+
+// The landmark stride: `requested` when set (1: none), else none up to kFullMatrixCurves curves and
+// above them the stride that leaves about kLandmarksPerSide landmarks along each side.
+int LandmarkStride(int requested, int lattice, int64_t curves) {
+  if (requested > 0) return requested;
+  if (curves <= kFullMatrixCurves) return 1;
+  return std::max(2, (lattice + kLandmarksPerSide - 1) / kLandmarksPerSide);
+}
+
+// The curve rows of the lattice nodes (i, j) with i and j multiples of `stride` (and the last
+// node of each side, so the landmarks span the whole plane) that have a curve.
+std::vector<int64_t> LatticeLandmarks(const SeedingPlane& plane, std::span<const int64_t> node_row, int stride) {
+  std::vector<int> along;
+  for (int i = 0; i < plane.size; i += stride) along.push_back(i);
+  if (along.back() != plane.size - 1) along.push_back(plane.size - 1);
+  std::vector<int64_t> rows;
+  for (const int j : along)
+    for (const int i : along)
+      if (const int64_t row = node_row[size_t(plane.Index(i, j))]; row >= 0) rows.push_back(row);
+  return rows;
+}
+
 }  // namespace
 
 struct SeedingCache::Entry {
@@ -93,6 +120,7 @@ struct SeedingCache::Entry {
   SeedingPlane plane;
   DenseStreamlines dense;
   int dimensions = 0;
+  int64_t landmarks = 0;
   SimilarityField field;
   mesh::PolyData plane_mesh;
   StageSeconds seconds;
@@ -162,8 +190,9 @@ absl::StatusOr<SeedSurfacesResult> SeedSurfaces(const integrate::VelocitySource&
   key.grid = params.grid > 0 ? params.grid
                              : int(std::clamp(std::round(2 * key.half_side / h) + 1, double(kDefaultMinLattice),
                                               double(kDefaultMaxLattice)));
-  key.matrix_points = params.matrix_points > 0 ? params.matrix_points : 128;
+  key.matrix_points = params.matrix_points > 0 ? params.matrix_points : kDefaultMatrixPoints;
   key.dimensions = params.dimensions > 0 ? params.dimensions : kDefaultMdsDimensions;
+  key.landmark_stride = params.landmark_stride;
 
   SeedingCache local;
   SeedingCache& c = cache ? *cache : local;
@@ -194,13 +223,28 @@ absl::StatusOr<SeedSurfacesResult> SeedSurfaces(const integrate::VelocitySource&
 
     RETURN_IF_ERROR(stage("hausdorff", 0.25, 0.45));
     start = Clock::now();
-    ASSIGN_OR_RETURN(const Eigen::MatrixXd distances, HausdorffMatrix(entry->dense.resampled, params.threads));
+    int stride = LandmarkStride(key.landmark_stride, entry->plane.size, entry->dense.resampled.size());
+    std::vector<int64_t> landmarks;
+    if (stride > 1) landmarks = LatticeLandmarks(entry->plane, entry->dense.node_row, stride);
+    if (int64_t(landmarks.size()) < kMinLandmarks) stride = 1;  // too few with a curve: the full matrix
+    Eigen::MatrixXd distances;
+    if (stride > 1) {
+      ASSIGN_OR_RETURN(distances, HausdorffColumns(entry->dense.resampled, landmarks, params.threads));
+    } else {
+      ASSIGN_OR_RETURN(distances, HausdorffMatrix(entry->dense.resampled, params.threads));
+    }
     entry->seconds.hausdorff = SecondsSince(start);
 
     RETURN_IF_ERROR(stage("mds", 0.45, 0.5));
     start = Clock::now();
-    ASSIGN_OR_RETURN(const MdsResult mds, ClassicalMds(distances, key.dimensions, params.threads));
+    MdsResult mds;
+    if (stride > 1) {
+      ASSIGN_OR_RETURN(mds, LandmarkMds(distances, landmarks, key.dimensions, params.threads));
+    } else {
+      ASSIGN_OR_RETURN(mds, ClassicalMds(distances, key.dimensions, params.threads));
+    }
     entry->dimensions = mds.dimensions;
+    entry->landmarks = stride > 1 ? int64_t(landmarks.size()) : entry->dense.resampled.size();
     entry->seconds.mds = SecondsSince(start);
 
     RETURN_IF_ERROR(stage("tensor", 0.5, 0.55));
@@ -218,6 +262,7 @@ absl::StatusOr<SeedSurfacesResult> SeedSurfaces(const integrate::VelocitySource&
   out.streamline_count = e.dense.resampled.size();
   out.streamline_points = e.dense.traced_points;
   out.dimensions = e.dimensions;
+  out.landmarks = e.landmarks;
   if (!out.reused_similarity) out.seconds = e.seconds;
 
   RETURN_IF_ERROR(stage("curves", 0.55, 0.6));

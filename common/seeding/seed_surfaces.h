@@ -7,8 +7,10 @@
 //  streamlines  the seeding plane at the point (normal along the velocity, side
 //               plane_scale x width) and a streamline from each of its K x K lattice nodes, both
 //               ways, length / 2 each (dense_streamlines.h);
-//  hausdorff    the exact symmetric Hausdorff matrix of the resampled curves (hausdorff.h);
-//  mds          classical MDS of the matrix into `dimensions` dimensions (mds.h);
+//  hausdorff    the exact symmetric Hausdorff matrix of the resampled curves (hausdorff.h), or
+//               above kFullMatrixCurves curves its columns of a sub-lattice of landmarks;
+//  mds          classical MDS of the matrix into `dimensions` dimensions (mds.h), or landmark
+//               MDS from the columns (landmark_mds.h);
 //  tensor       the Jacobian of plane -> R^k and the similarity tensor J^T J (similarity_tensor.h);
 //  curves       the method's seeding curves: tensor lines (similarity_curves.h) or the baselines'
 //               iso-lines / curvature-field curves (edmunds.h);
@@ -42,6 +44,8 @@ std::string_view SeedingMethodName(SeedingMethod m);  // "similarity", "edmunds2
 absl::StatusOr<SeedingMethod> SeedingMethodFromName(std::string_view name);
 
 inline constexpr double kDefaultPlaneScale = 2.0;
+inline constexpr int64_t kFullMatrixCurves = 1024;
+inline constexpr int kLandmarksPerSide = 16;
 inline constexpr int kDefaultMinLattice = 16, kDefaultMaxLattice = 64;
 
 struct SeedSurfacesParams {
@@ -55,8 +59,12 @@ struct SeedSurfacesParams {
   int grid = 0;             // K; auto: round(plane side / smallest grid spacing) + 1 in [16, 64]
   double plane_scale = 0;   // plane side / width; auto kDefaultPlaneScale
   double streamline_step = 0;  // auto: a quarter of the smallest grid spacing
-  int matrix_points = 0;    // points of a full-length resampled curve; auto 128
+  int matrix_points = 0;    // points of a full-length resampled curve; auto kDefaultMatrixPoints
   int dimensions = 0;       // MDS k; auto kDefaultMdsDimensions (5, mds.h)
+  // Landmark MDS (landmark_mds.h) on every stride-th lattice node each way: 0 = automatic (the
+  // full matrix up to kFullMatrixCurves streamlines, above it a stride making ~16 x 16
+  // landmarks), 1 = the full matrix always, s > 1 = that stride.
+  int landmark_stride = 0;
   double tensor_step = 0;   // auto: a quarter of the lattice spacing
   double surface_step = 0;  // front spacing; auto: the smallest grid spacing
   bool figures = true;
@@ -76,6 +84,7 @@ struct SeedSurfacesResult {
   int64_t streamline_count = 0;  // lattice nodes with a curve
   int64_t streamline_points = 0;  // points of the dense streamlines as traced
   int dimensions = 0;            // MDS dimensions kept
+  int64_t landmarks = 0;         // streamlines the MDS was fitted to (all of them without landmarks)
   std::vector<std::vector<Eigen::Vector3d>> seed_curves;  // curve k seeded surface k
   std::vector<mesh::PolyData> surfaces;
   std::vector<double> surface_areas;

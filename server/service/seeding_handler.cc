@@ -44,7 +44,7 @@ absl::StatusOr<seeding::SeedSurfacesParams> ParamsFromProto(const v1::SeedSurfac
   p.plane_scale = r.plane_scale();
   p.streamline_step = r.streamline_step();
   if (r.matrix_points() > 100000)
-    return status::InvalidField("matrix_points", absl::StrCat("must be in [2, 100000] (0 = 128), got ", r.matrix_points()));
+    return status::InvalidField("matrix_points", absl::StrCat("must be in [2, 100000] (0 = 64), got ", r.matrix_points()));
   p.matrix_points = int(r.matrix_points());
   if (r.dimensions() > 32)
     return status::InvalidField("dimensions", absl::StrCat("must be in [1, 32] (0 = 5), got ", r.dimensions()));

@@ -248,6 +248,41 @@ TEST_F(LiveInteractE2eTest, LiveSplitShowsAnyNode) {
   }
 }
 
+TEST_F(LiveInteractE2eTest, LiveSeedingFollowsTheCountAndShowsThePlane) {
+  v1::LiveObject live;
+  live.set_id("seeds");
+  v1::SeedSurfacesRequest* r = live.mutable_seed_surfaces();
+  r->set_dataset("builtin/converging_diverging");
+  r->mutable_point()->set_x(-0.6), r->mutable_point()->set_y(0.3), r->mutable_point()->set_z(0);
+  r->set_count(1);
+  r->set_width(0.3);
+  r->set_length(1.6);
+  auto request = [&](uint64_t id) {
+    v1::InteractRequest q = Request(id, &live, false);
+    v1::RenderItem* item = q.add_items();
+    item->set_object("live/seeds");
+    item->set_color_by("surface");
+    return q;
+  };
+  auto stream = client_->Interact();
+  const v1::Frame first = Step(*stream, request(1));
+  EXPECT_EQ(Recomputed(first), std::vector<std::string>{"seeds"});
+  EXPECT_TRUE(Recomputed(Step(*stream, request(2))).empty()) << "the same recipe costs nothing";
+  r->set_count(2);
+  const v1::Frame two = Step(*stream, request(3));
+  EXPECT_EQ(Recomputed(two), std::vector<std::string>{"seeds"});
+  EXPECT_NE(two.png(), first.png()) << "a second surface is drawn";
+  live.set_seeding_plane(true);
+  const v1::Frame plane = Step(*stream, request(4));
+  EXPECT_NE(plane.png(), two.png()) << "the plane instead of the surfaces";
+  stream->WritesDone();
+  v1::Frame frame;
+  EXPECT_FALSE(stream->Read(&frame));
+  EXPECT_TRUE(stream->Finish().ok());
+  // That a count change reuses the streamlines, matrix, MDS and tensor is
+  // SeedSurfaces.TheCacheAnswersACountChange (the live object keeps one SeedingCache).
+}
+
 TEST_F(LiveInteractE2eTest, CliStepsScriptChangesParameters) {
   const std::string steps = (dir_ / "steps.txt").string();
   std::ofstream(steps) << "# a stream surface in the ABC flow; a camera move; a moved seed\n"

@@ -71,6 +71,40 @@ class FamilyTest(unittest.TestCase):
             for m in sl.members + tl.members + ss.members:
                 self.assertIn(m.object, names)
 
+    def test_seed_surfaces_around_a_point(self):
+        """Session.seed_surfaces: the CLI's keys, surfaces and curves as session objects, every
+        method, a curved seed curve for stream_surface, and errors that name the field."""
+        with self.client.session() as s:
+            r = s.seed_surfaces("builtin/converging_diverging", (-0.6, 0.3, 0.0), count=2, width=0.3,
+                                length=1.6, views=6)
+            self.assertEqual(set(r.to_dict()), {"method", "surfaces", "plane", "plane_side", "normal",
+                                                "streamlines", "grid", "dimensions", "stages", "figures",
+                                                "seconds"})
+            self.assertEqual(r.method, "similarity")
+            self.assertEqual(len(r.surfaces), 2)
+            names = {o.name for o in s.objects()}
+            for surface in r.surfaces:
+                self.assertGreater(surface.triangles, 0)
+                self.assertIn(surface.object, names)
+                self.assertIn(surface.seed_curve, names)
+            self.assertIn(r.plane, names)
+            self.assertGreaterEqual(r.figures["visible_area_fraction"], 0)
+            self.assertGreater(r.stages["hausdorff"], 0)
+            for method in ("edmunds2011", "edmunds2012"):
+                b = s.seed_surfaces("builtin/converging_diverging", (-0.6, 0.3, 0.0), count=2, width=0.3,
+                                    length=1.6, method=method, figures=False)
+                self.assertEqual(b.method, method)
+                self.assertIsNone(b.figures)
+            curve = [(-0.6, 0.2, 0.0), (-0.6, 0.15, 0.15), (-0.6, 0.0, 0.2)]
+            surface = s.stream_surface("builtin/converging_diverging", seed_curve=curve, length=1.0)
+            self.assertGreater(surface.num_triangles, 100)
+            with self.assertRaises(clearflow.ClearFlowError) as e:
+                s.seed_surfaces("builtin/converging_diverging", (-0.6, 0.3, 0.0), count=0, width=0.3)
+            self.assertEqual(e.exception.fields, ["count"])
+            with self.assertRaises(clearflow.ClearFlowError) as e:
+                s.seed_surfaces("builtin/converging_diverging", (5, 0, 0), width=0.3)
+            self.assertEqual(e.exception.fields, ["point"])
+
     def test_split_a_stream_surface(self):
         """Session.split: the tree of a rolled stream surface, walked from the root; pieces
         that tile their parents, session objects for every node, the CLI's keys."""

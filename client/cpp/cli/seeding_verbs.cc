@@ -232,7 +232,7 @@ void AddSeedingVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs) {
   command->add_option("--session", o->session, "keep the surfaces, seeding curves and the plane in this session");
   command->add_option("--dimensions", o->dimensions, "MDS dimensions, 1..32 (default 5)");
   command->add_option("--matrix-points", o->matrix_points,
-                      "points of a full-length streamline resampled for the Hausdorff matrix (default 128)");
+                      "points of a full-length streamline resampled for the Hausdorff matrix (default 64)");
   command->add_option("--plane-scale", o->plane_scale, "the seeding plane's side over the width (default 2)");
   command->add_option("--streamline-step", o->streamline_step,
                       "RK4 step of the dense streamlines (default a quarter of the grid spacing)");
