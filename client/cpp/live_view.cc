@@ -22,13 +22,14 @@ using asio::ip::tcp;
 
 constexpr char kBoundary[] = "clearflowframe";
 // The page: the stream as an image; with camera control (GET /camera answers), dragging turns the
-// camera (0.3 degrees per pixel) and the wheel zooms, one move in flight at a time.
+// camera (0.3 degrees per pixel) and the wheel zooms, one move in flight at a time; a click (a
+// press and release less than 4 pixels apart) asks GET /pick?x=..&y=.. for the image pixel under it.
 constexpr char kPage[] = R"(<!doctype html><html><head><meta charset="utf-8"><title>ClearFlow live view</title>
 <style>body{margin:0;background:#1b1b22;display:flex;align-items:center;justify-content:center;height:100vh}
 img{max-width:100vw;max-height:100vh;user-select:none;-webkit-user-drag:none}</style></head>
 <body><img id="view" src="/stream" alt="ClearFlow interactive stream" draggable="false">
 <script>
-let cam = null, busy = false, dirty = false, drag = null;
+let cam = null, busy = false, dirty = false, drag = null, down = null;
 function send() {
   if (!cam || busy || !dirty) return;
   busy = true; dirty = false;
@@ -38,8 +39,17 @@ function send() {
 }
 fetch('/camera').then(r => r.ok ? r.json() : null).then(c => { cam = c; }).catch(() => {});
 const view = document.getElementById('view');
-view.addEventListener('pointerdown', e => { drag = [e.clientX, e.clientY]; view.setPointerCapture(e.pointerId); });
-view.addEventListener('pointerup', () => { drag = null; });
+view.addEventListener('pointerdown', e => {
+  drag = [e.clientX, e.clientY]; down = [e.clientX, e.clientY]; view.setPointerCapture(e.pointerId);
+});
+view.addEventListener('pointerup', e => {
+  drag = null;
+  if (!cam || !down || Math.hypot(e.clientX - down[0], e.clientY - down[1]) >= 4) return;
+  const box = view.getBoundingClientRect();
+  const x = Math.floor((e.clientX - box.left) / box.width * view.naturalWidth);
+  const y = Math.floor((e.clientY - box.top) / box.height * view.naturalHeight);
+  fetch(`/pick?x=${x}&y=${y}`).catch(() => {});
+});
 view.addEventListener('pointermove', e => {
   if (!drag || !cam) return;
   cam.azimuth -= 0.3 * (e.clientX - drag[0]);
@@ -73,6 +83,7 @@ struct LiveView::Impl {
   uint64_t sequence = 0;  // frames published so far
   bool closing = false;
   LiveView::CameraHandler camera;
+  LiveView::PickHandler pick;
   // One thread per connection; the page's camera moves are a connection each, so finished ones are
   // joined as new ones come (a long session would otherwise keep every finished thread).
   struct Connection {
@@ -160,6 +171,24 @@ struct LiveView::Impl {
     respond("200 OK", "application/json", camera(values[0], values[1], values[2]));
   }
 
+  // GET /pick?x=..&y=..: an image pixel (non-negative integers) for the pick handler.
+  template <class Respond>
+  void Pick(const std::string& path, Respond& respond) {
+    if (!pick) return respond("404 Not Found", "text/plain", "this view does not pick (no --control)\n");
+    int64_t xy[2] = {-1, -1};
+    for (absl::string_view pair : absl::StrSplit(absl::string_view(path).substr(6), '&', absl::SkipEmpty())) {
+      const size_t eq = pair.find('=');
+      const absl::string_view key = pair.substr(0, eq), value = eq == absl::string_view::npos ? "" : pair.substr(eq + 1);
+      int64_t v = -1;
+      if ((key != "x" && key != "y") || !absl::SimpleAtoi(value, &v) || v < 0 || v > 65535)
+        return respond("400 Bad Request", "text/plain",
+                       absl::StrCat("/pick: '", pair, "': expected x or y = a pixel index in [0, 65535]\n"));
+      xy[key == "x" ? 0 : 1] = v;
+    }
+    if (xy[0] < 0 || xy[1] < 0) return respond("400 Bad Request", "text/plain", "/pick needs x and y\n");
+    respond("200 OK", "application/json", pick(uint32_t(xy[0]), uint32_t(xy[1])));
+  }
+
   void Serve(tcp::socket& socket) {
     asio::streambuf request;
     boost::system::error_code ec;
@@ -188,6 +217,7 @@ struct LiveView::Impl {
       return respond("200 OK", "image/png", png);
     }
     if (path == "/camera" || path.rfind("/camera?", 0) == 0) return Camera(path, respond);
+    if (path.rfind("/pick?", 0) == 0) return Pick(path, respond);
     if (path != "/stream") return respond("404 Not Found", "text/plain", "try / , /stream or /frame.png\n");
     // A browser shows a part only once it has parsed the headers of the part after it (Chromium's
     // multipart image parser: the part ends at the next delimiter's header block, not at its bytes
@@ -277,6 +307,11 @@ std::string LiveView::url() const { return absl::StrCat("http://", host_, ":", p
 void LiveView::SetCameraHandler(CameraHandler handler) {
   std::lock_guard<std::mutex> lock(impl_->mu);
   impl_->camera = std::move(handler);
+}
+
+void LiveView::SetPickHandler(PickHandler handler) {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  impl_->pick = std::move(handler);
 }
 
 void LiveView::Publish(std::string png) {

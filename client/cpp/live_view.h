@@ -9,6 +9,8 @@
 //   GET /camera[?azimuth=DEG&elevation=DEG&zoom=F]  with a camera handler (SetCameraHandler):
 //                   the page's drag / wheel moves, answered with the camera as JSON; the page
 //                   sends the next move only when the last one was answered (latest wins)
+//   GET /pick?x=PX&y=PY  with a pick handler (SetPickHandler): a click on the image at that pixel
+//                   (e.g. a new point of interest for live seeding), answered with the handler's JSON
 // Blocking sockets (Boost.Asio), one thread per connection: a handful of viewers at most; a viewer
 // that reads nothing for 5 s is dropped.
 #pragma once
@@ -46,6 +48,10 @@ class LiveView {
   using CameraHandler = std::function<std::string(std::optional<double> azimuth, std::optional<double> elevation,
                                                    std::optional<double> zoom)>;
   void SetCameraHandler(CameraHandler handler);
+  // Clicks on the page: GET /pick?x=..&y=.. with the image pixel clicked; the handler's JSON is
+  // the answer. Without one, /pick is 404. Set before the first viewer connects.
+  using PickHandler = std::function<std::string(uint32_t x, uint32_t y)>;
+  void SetPickHandler(PickHandler handler);
 
  private:
   struct Impl;

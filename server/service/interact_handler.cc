@@ -410,9 +410,19 @@ class InteractStream final : public grpc::ServerBidiReactor<v1::InteractRequest,
       settings.silhouettes = request.silhouettes();
 
       const auto render_start = Clock::now();
+      for (const v1::Pixel& p : request.pick())
+        if (p.x() >= uint32_t(w) || p.y() >= uint32_t(h))
+          return status::InvalidField("pick", absl::StrCat("pixel (", p.x(), ", ", p.y(), ") is outside the ", w, " x ", h,
+                                                           " image"));
+      std::vector<std::optional<Eigen::Vector3f>> picked;
       absl::StatusOr<render::Frame> image =
           renderer
-              .Post([&](render::Renderer& r) { return r.Render(prepared.get(), *camera, settings); })
+              .Post([&](render::Renderer& r) {
+                absl::StatusOr<render::Frame> drawn = r.Render(prepared.get(), *camera, settings);
+                if (drawn.ok())
+                  for (const v1::Pixel& p : request.pick()) picked.push_back(r.Pick(int(p.x()), int(p.y())));
+                return drawn;
+              })
               .get();
       const double render_seconds = SecondsSince(render_start);
       if (!image.ok()) return image.status();
@@ -431,6 +441,16 @@ class InteractStream final : public grpc::ServerBidiReactor<v1::InteractRequest,
       frame.set_render_seconds(render_seconds);
       frame.set_encode_seconds(SecondsSince(encode_start));
       for (const std::string& r : recomputed) frame.add_recomputed(r);
+      for (size_t k = 0; k < picked.size(); ++k) {
+        v1::PickResult* out = frame.add_picks();
+        *out->mutable_pixel() = request.pick(int(k));
+        out->set_hit(picked[k].has_value());
+        if (picked[k]) {
+          out->mutable_point()->set_x(picked[k]->x());
+          out->mutable_point()->set_y(picked[k]->y());
+          out->mutable_point()->set_z(picked[k]->z());
+        }
+      }
       if (!WriteAndWait(frame)) return absl::CancelledError("the client went away");
     }
     return absl::OkStatus();

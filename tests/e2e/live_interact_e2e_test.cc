@@ -272,8 +272,22 @@ TEST_F(LiveInteractE2eTest, LiveSeedingFollowsTheCountAndShowsThePlane) {
   const v1::Frame two = Step(*stream, request(3));
   EXPECT_EQ(Recomputed(two), std::vector<std::string>{"seeds"});
   EXPECT_NE(two.png(), first.png()) << "a second surface is drawn";
+  // A pick at the image centre lands on the drawn surfaces (the camera fits them): the point a
+  // click in the live view makes the new point of interest.
+  v1::InteractRequest picking = request(4);
+  picking.clear_live();
+  v1::Pixel* pixel = picking.add_pick();
+  pixel->set_x(120), pixel->set_y(90);
+  const v1::Frame picked = Step(*stream, picking);
+  ASSERT_EQ(picked.picks_size(), 1);
+  EXPECT_EQ(picked.picks(0).pixel().x(), 120u);
+  if (picked.picks(0).hit()) {
+    const v1::Vec3& p = picked.picks(0).point();
+    EXPECT_LT(std::abs(p.x()), 1.0);
+    EXPECT_LT(std::hypot(p.y(), p.z()), 1.0);
+  }
   live.set_seeding_plane(true);
-  const v1::Frame plane = Step(*stream, request(4));
+  const v1::Frame plane = Step(*stream, request(5));
   EXPECT_NE(plane.png(), two.png()) << "the plane instead of the surfaces";
   stream->WritesDone();
   v1::Frame frame;

@@ -69,26 +69,34 @@ class LiveViewInChromiumTest(unittest.TestCase):
         cls.server.stop()
         cls.tmp.cleanup()
 
-    def start_live_view(self):
+    def start_live_view(self, steps=None):
         """clearflow interactive --live-view 127.0.0.1:0 --control on a stream surface of
-        builtin/abc; the page's URL once the first frame can be fetched."""
+        builtin/abc (or on the live objects of a steps file); the page's URL once the first frame
+        can be fetched."""
         address = self.server.address
         session = run_cli("--server", address, "--json", "session-create")["name"]
-        surface = run_cli("--server", address, "--json", "stream-surface", "builtin/abc", "--seed-line",
-                          "1,1,1:4,4,1", "--seed-points", "24", "--length", "3", "--step", "0.05",
-                          "--session", session)
-        self.assertGreater(surface["triangles"], 100)
+        if steps is None:
+            surface = run_cli("--server", address, "--json", "stream-surface", "builtin/abc", "--seed-line",
+                              "1,1,1:4,4,1", "--seed-points", "24", "--length", "3", "--step", "0.05",
+                              "--session", session)
+            self.assertGreater(surface["triangles"], 100)
+            scene = ["--item", surface["object"] + ":speed"]
+        else:
+            path = os.path.join(self.tmp.name, "steps.txt")
+            with open(path, "w") as f:
+                f.write(steps)
+            scene = ["--steps", path]
         self.summary = os.path.join(self.tmp.name, "summary.json")
         with open(self.summary, "w") as out:
             self.cli = subprocess.Popen(
-                [CLI, "--server", address, "--json", "interactive", "--session", session, "--item",
-                 surface["object"] + ":speed", "--width", str(WIDTH), "--height", str(HEIGHT),
-                 "--live-view", "127.0.0.1:0", "--control"],
+                [CLI, "--server", address, "--json", "interactive", "--session", session, *scene,
+                 "--width", str(WIDTH), "--height", str(HEIGHT), "--live-view", "127.0.0.1:0", "--control"],
                 stdout=out, stderr=subprocess.PIPE, text=True)
         self.addCleanup(self.stop_cli)
-        # The URL is the first line on stderr; the rest is drained so that the CLI never blocks.
+        # The URL is the first line on stderr; the rest is collected so that the CLI never blocks.
         line = self.cli.stderr.readline()
-        self.drain = threading.Thread(target=self.cli.stderr.read, daemon=True)
+        self.stderr_lines = []
+        self.drain = threading.Thread(target=lambda: self.stderr_lines.extend(self.cli.stderr), daemon=True)
         self.drain.start()
         found = re.search(r"live view: (http://\S+)", line)
         self.assertTrue(found, f"no live view URL on stderr: {line!r}")
@@ -182,6 +190,61 @@ class LiveViewInChromiumTest(unittest.TestCase):
         with open(self.summary) as f:
             summary = json.load(f)
         self.assertGreaterEqual(summary["requests"], 2, "the drag's moves became requests")
+
+    # An image pixel of the drawn geometry: the first one (row by row from the centre outwards)
+    # whose colour differs from the top-left corner's (the background).
+    GEOMETRY_PIXEL = """(() => {
+      const img = document.getElementById('view');
+      const c = document.createElement('canvas');
+      c.width = img.naturalWidth; c.height = img.naturalHeight;
+      const g = c.getContext('2d'); g.drawImage(img, 0, 0);
+      const d = g.getImageData(0, 0, c.width, c.height).data;
+      const at = (x, y) => { const i = 4 * (y * c.width + x); return (d[i] << 16) | (d[i + 1] << 8) | d[i + 2]; };
+      const bg = at(0, 0);
+      for (let r = 0; r < Math.max(c.width, c.height) / 2; r += 2)
+        for (let a = 0; a < 32; ++a) {
+          const x = Math.round(c.width / 2 + r * Math.cos(a * Math.PI / 16));
+          const y = Math.round(c.height / 2 + r * Math.sin(a * Math.PI / 16));
+          if (x >= 0 && y >= 0 && x < c.width && y < c.height && Math.abs(at(x, y) - bg) > 0x030303) return [x, y];
+        }
+      return null; })()"""
+
+    def test_a_click_on_the_geometry_moves_the_live_seeding_point(self):
+        url = self.start_live_view(
+            "kind=seed-surfaces dataset=builtin/converging_diverging point=-0.6,0.3,0 count=2 width=0.3 "
+            "length=1.6 color-by=surface\n")
+        browser = Chromium(width=WIDTH + 160, height=HEIGHT + 160)
+        try:
+            browser.call("Page.enable")
+            browser.call("Page.navigate", url=url)
+            first = self.wait_for(browser, lambda p: True, 10.0)
+            self.assertIsNotNone(first, "no frame displayed")
+            deadline = time.monotonic() + 10
+            while browser.evaluate("cam") is None:
+                self.assertLess(time.monotonic(), deadline, "the page never got the camera from /camera")
+                time.sleep(0.05)
+            pixel = browser.evaluate(self.GEOMETRY_PIXEL)
+            self.assertIsNotNone(pixel, "the seeded surfaces are drawn")
+            box = browser.evaluate("(() => { const r = document.getElementById('view').getBoundingClientRect();"
+                                   " return [r.left, r.top, r.width, r.height]; })()")
+            x = box[0] + (pixel[0] + 0.5) * box[2] / WIDTH
+            y = box[1] + (pixel[1] + 0.5) * box[3] / HEIGHT
+            mouse = dict(button="left", clickCount=1)
+            browser.call("Input.dispatchMouseEvent", type="mouseMoved", x=x, y=y)
+            browser.call("Input.dispatchMouseEvent", type="mousePressed", x=x, y=y, buttons=1, **mouse)
+            browser.call("Input.dispatchMouseEvent", type="mouseReleased", x=x, y=y, buttons=0, **mouse)
+            moved = self.wait_for(browser, lambda p: p["hash"] != first["hash"], 30.0)
+            self.assertIsNotNone(moved, "the view did not change after the click")
+            picked = [l for l in self.stderr_lines if "point of interest" in l]
+            self.assertTrue(picked, f"the click picked no point: {self.stderr_lines}")
+        finally:
+            browser.close()
+        self.stop_cli()
+        self.assertEqual(self.cli.returncode, 0)
+        with open(self.summary) as f:
+            summary = json.load(f)
+        recomputed = [f for f in summary["per_frame"] if f["recomputed"]]
+        self.assertGreaterEqual(len(recomputed), 2, "the first seeding and the one at the clicked point")
 
     IMAGE_STATE = ("(() => { const i = document.getElementById('view');"
                    " return i ? {complete: i.complete, naturalWidth: i.naturalWidth} : 'no image'; })()")

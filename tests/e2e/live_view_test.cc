@@ -171,6 +171,28 @@ TEST(LiveView, CameraMovesReachTheHandler) {
   EXPECT_EQ(calls[1], "- - -");
 }
 
+TEST(LiveView, ClicksReachThePickHandler) {
+  auto view = client::LiveView::Start("127.0.0.1:0");
+  ASSERT_TRUE(view.ok()) << view.status();
+  const int port = (*view)->port();
+  EXPECT_EQ(HttpGet(port, "/pick?x=1&y=2").rfind("HTTP/1.1 404", 0), 0u) << "no handler: no picking";
+  std::vector<std::pair<uint32_t, uint32_t>> calls;
+  (*view)->SetPickHandler([&](uint32_t x, uint32_t y) {
+    calls.emplace_back(x, y);
+    return std::string("{\"x\": 1}");
+  });
+  const std::string answer = HttpGet(port, "/pick?x=320&y=7");
+  EXPECT_EQ(answer.rfind("HTTP/1.1 200 OK", 0), 0u) << answer;
+  EXPECT_EQ(answer.substr(answer.size() - 8), "{\"x\": 1}");
+  EXPECT_EQ(HttpGet(port, "/pick?x=3").rfind("HTTP/1.1 400", 0), 0u) << "y is required";
+  EXPECT_EQ(HttpGet(port, "/pick?x=-1&y=2").rfind("HTTP/1.1 400", 0), 0u);
+  EXPECT_NE(HttpGet(port, "/pick?x=1&z=2").find("'z=2'"), std::string::npos);
+  ASSERT_EQ(calls.size(), 1u);
+  EXPECT_EQ(calls[0], std::pair(320u, 7u));
+  // The page sends a click (not a drag) to /pick.
+  EXPECT_NE(HttpGet(port, "/").find("/pick?x="), std::string::npos);
+}
+
 // This process's virtual memory in MiB (/proc/self/status VmSize): a finished thread that is never
 // joined keeps its stack (8 MiB) mapped.
 double VirtualMib() {

@@ -112,7 +112,16 @@ int RunInteractive(CliContext& c, const InteractiveOptions& o) {
     std::condition_variable moved;
     double azimuth = 0, elevation = 0, zoom = 1;
     uint64_t version = 0;
+    // A click on the page (a pixel to pick), and the live seeding object a hit moves its point of
+    // interest to: sent by the writer with the next request.
+    std::optional<std::pair<uint32_t, uint32_t>> pick;
+    std::optional<v1::LiveObject> seeding;
+    bool seeding_moved = false;
   } browser;
+  // The live seed_surfaces object of the script (its last recipe): a click moves its point.
+  for (const v1::InteractRequest& r : requests)
+    for (const v1::LiveObject& l : r.live())
+      if (l.has_seed_surfaces()) browser.seeding = l;
   browser.azimuth = o.azimuth;
   browser.elevation = o.elevation;
   browser.zoom = o.zoom;
@@ -130,6 +139,13 @@ int RunInteractive(CliContext& c, const InteractiveOptions& o) {
         browser.moved.notify_all();
       }
       return json{{"azimuth", browser.azimuth}, {"elevation", browser.elevation}, {"zoom", browser.zoom}}.dump();
+    });
+    live_view->SetPickHandler([&browser](uint32_t x, uint32_t y) {
+      std::lock_guard<std::mutex> lock(browser.mu);
+      browser.pick = {x, y};
+      ++browser.version;
+      browser.moved.notify_all();
+      return json{{"x", x}, {"y", y}, {"seeding", browser.seeding.has_value()}}.dump();
     });
   }
 
@@ -165,6 +181,16 @@ int RunInteractive(CliContext& c, const InteractiveOptions& o) {
         request.mutable_camera()->set_azimuth_deg(browser.azimuth);
         request.mutable_camera()->set_elevation_deg(browser.elevation);
         request.mutable_camera()->set_zoom(browser.zoom);
+        if (browser.pick) {
+          v1::Pixel* pixel = request.add_pick();
+          pixel->set_x(browser.pick->first);
+          pixel->set_y(browser.pick->second);
+          browser.pick.reset();
+        }
+        if (browser.seeding_moved) {
+          *request.add_live() = *browser.seeding;
+          browser.seeding_moved = false;
+        }
       }
       request.set_silhouettes(o.silhouettes);
       if (!stamp_and_write(request)) return;
@@ -192,6 +218,19 @@ int RunInteractive(CliContext& c, const InteractiveOptions& o) {
     }
     answered = std::max(answered, id);
     dropped += frame.dropped();
+    // A click that hit the geometry: the live seeding's new point of interest (recomputed with
+    // the next request, which the writer sends at once).
+    for (const v1::PickResult& pick : frame.picks()) {
+      if (!pick.hit()) continue;
+      std::lock_guard<std::mutex> lock(browser.mu);
+      if (!browser.seeding) break;
+      *browser.seeding->mutable_seed_surfaces()->mutable_point() = pick.point();
+      browser.seeding_moved = true;
+      ++browser.version;
+      browser.moved.notify_all();
+      std::fprintf(stderr, "live view: point of interest (%g, %g, %g)\n", pick.point().x(), pick.point().y(),
+                   pick.point().z());
+    }
     if (live_view) live_view->Publish(frame.png());
     std::string path;
     if (!o.out_dir.empty()) {
@@ -297,7 +336,8 @@ void AddInteractiveVerbs(CLI::App& app, CliContext& c, std::vector<Verb>& verbs)
     command->add_option("--out-dir", o->out_dir, "write frame_0001.png ... here");
     command->add_flag("--control", o->control,
                       "with --live-view: the browser's drag turns and its wheel zooms the camera (one request per "
-                      "move); runs until Ctrl-C (--frames, --azimuth-step, --steps then set only the first view)");
+                      "move), and a click on the geometry moves a live seed-surfaces object's point of interest "
+                      "there; runs until Ctrl-C (--frames, --azimuth-step, --steps then set only the first view)");
     command->add_option("--live-view", o->live_view,
                         "HOST:PORT: show the frames live in a browser at http://HOST:PORT/ (PORT 0: any free "
                         "port; the URL is printed on stderr)");
