@@ -413,7 +413,9 @@ TEST(ServerLogE2eTest, OneJsonLinePerRequestAndAGracefulDrain) {
   ASSERT_TRUE(session.ok());
   c.SetRequestId("log-drain-1");
   v1::ComputeStreamlinesRequest request = LongStreamlines(session->name());
-  request.mutable_seeds()->DeleteSubrange(10'000, request.seeds_size() - 10'000);
+  // 3,000 seeds: long enough to be in flight at SIGTERM, short enough to finish inside the 5 s
+  // drain under ASan on a loaded 2-core machine (10,000 took 5.4 s there once: CANCELLED).
+  request.mutable_seeds()->DeleteSubrange(3'000, request.seeds_size() - 3'000);
   auto in_flight = std::async(std::launch::async, [&] { return c.ComputeStreamlines(request); });
   // SIGTERM once the server has the call (a fixed sleep could stop it before the call arrived).
   ASSERT_TRUE(WaitForAt(server->address(), "log-drain-1",
