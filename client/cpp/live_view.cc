@@ -44,7 +44,7 @@ view.addEventListener('pointerdown', e => {
 });
 view.addEventListener('pointerup', e => {
   drag = null;
-  if (!cam || !down || Math.hypot(e.clientX - down[0], e.clientY - down[1]) >= 4) return;
+  if (!cam || !down || !(Math.hypot(e.clientX - down[0], e.clientY - down[1]) < 4)) return;
   const box = view.getBoundingClientRect();
   const x = Math.floor((e.clientX - box.left) / box.width * view.naturalWidth);
   const y = Math.floor((e.clientY - box.top) / box.height * view.naturalHeight);

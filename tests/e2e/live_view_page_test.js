@@ -1,6 +1,7 @@
 // The live view page's script (client/cpp/live_view.cc kPage) under Node with a fake DOM and
 // fetch: a drag turns the camera 0.3 degrees per pixel, the wheel zooms, and only one /camera
-// request is in flight: moves made meanwhile are sent together, newest values, once it returns.
+// request is in flight: moves made meanwhile are sent together, newest values, once it returns;
+// a click (press and release in place) asks /pick for the image pixel under it.
 //   node live_view_page_test.js client/cpp/live_view.cc
 'use strict';
 const fs = require('fs');
@@ -14,6 +15,10 @@ const listeners = {};
 const view = {
   addEventListener: (type, fn) => { listeners[type] = fn; },
   setPointerCapture: () => {},
+  // Shown at 200 x 100 CSS pixels from (0, 0); the image is 400 x 200.
+  getBoundingClientRect: () => ({left: 0, top: 0, width: 200, height: 100}),
+  naturalWidth: 400,
+  naturalHeight: 200,
 };
 const requests = [];  // [url, resolve]
 function fakeFetch(url) {
@@ -63,5 +68,14 @@ const param = (url, key) => Number(new URL(url, 'http://x').searchParams.get(key
   listeners.pointerdown({clientX: 0, clientY: 0, pointerId: 1});
   listeners.pointermove({clientX: 0, clientY: 1000});
   assert.strictEqual(param(requests[0][0], 'elevation'), 89);
+  listeners.pointerup({clientX: 0, clientY: 1000});
+  assert.strictEqual(requests.length, 1, 'a drag is not a click');
+  requests.shift()[1]({azimuth: -6, elevation: 89, zoom: 1.65});
+  await settle();
+  // A click at CSS (50, 25): image pixel (100, 50).
+  listeners.pointerdown({clientX: 50, clientY: 25, pointerId: 1});
+  listeners.pointerup({clientX: 51, clientY: 25});
+  assert.strictEqual(requests.length, 1);
+  assert.strictEqual(requests[0][0], '/pick?x=102&y=50');
   console.log('live view page: ok');
 })().catch(e => { console.error(e); process.exit(1); });
