@@ -256,16 +256,22 @@ RTCRayHit EmbreeRay(const view::Ray& ray) {
   return rh;
 }
 
-}  // namespace
-
-void RayScene::AllHits(const view::Ray& ray, std::vector<Hit>& hits) const {
+// Every crossing Embree offers along the ray (each rejected so that traversal goes on), unsorted,
+// with raw primitive ids: what AllHits and EveryHit each reduce in their own way.
+void CollectOffers(RTCScene scene, const view::Ray& ray, std::vector<Hit>& hits) {
   hits.clear();
   CollectContext collect;
   rtcInitIntersectContext(&collect.context);
   collect.context.filter = CollectAndReject;
   collect.hits = &hits;
   RTCRayHit rh = EmbreeRay(ray);
-  rtcIntersect1(embree_->scene, &collect.context, &rh);
+  rtcIntersect1(scene, &collect.context, &rh);
+}
+
+}  // namespace
+
+void RayScene::AllHits(const view::Ray& ray, std::vector<Hit>& hits) const {
+  CollectOffers(embree_->scene, ray, hits);
   MapPrimitives(item_triangles_, hits);
   if (hits.size() < 2) return;
   std::sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& b) { return a.t < b.t; });
@@ -284,13 +290,7 @@ void RayScene::AllHits(const view::Ray& ray, std::vector<Hit>& hits) const {
 }
 
 void RayScene::EveryHit(const view::Ray& ray, std::vector<Hit>& hits) const {
-  hits.clear();
-  CollectContext collect;
-  rtcInitIntersectContext(&collect.context);
-  collect.context.filter = CollectAndReject;
-  collect.hits = &hits;
-  RTCRayHit rh = EmbreeRay(ray);
-  rtcIntersect1(embree_->scene, &collect.context, &rh);
+  CollectOffers(embree_->scene, ray, hits);
   // Embree may offer one triangle more than once (a primitive referenced from two BVH leaves):
   // keep its nearest offer. Raw primIDs still tell tube triangles apart here.
   std::sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& b) {
